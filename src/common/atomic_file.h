@@ -1,0 +1,24 @@
+// Output files are written to a temporary sibling and renamed into place, so a crash or an
+// error never leaves a half-written file behind.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+namespace pointing {
+
+/// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
+/// @throws FileError if the folder is not writable or the write fails.
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+/// Calls `write` with a stream onto a temporary file, then renames it to `path`.
+/// If `write` throws, the temporary is removed and `path` is untouched.
+void WriteFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write);
+
+/// Reads a whole text file. @throws FileError if it cannot be opened.
+std::string ReadTextFile(const std::filesystem::path& path);
+
+}  // namespace pointing
