@@ -17,7 +17,8 @@ void WriteFileAtomically(const std::filesystem::path& path,
       path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw FileError(path.string(), "", std::string("cannot write: ") + std::strerror(errno));
+    if (!out)
+      throw FileError(path.string(), "", std::string("cannot write: ") + std::strerror(errno));
     try {
       write(out);
     } catch (...) {

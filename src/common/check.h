@@ -30,9 +30,9 @@ namespace internal {
 }  // namespace pointing
 
 /// Throws std::invalid_argument naming the failed condition when `condition` is false.
-#define POINTING_CHECK(condition, message)                                                 \
-  do {                                                                                     \
-    if (!(condition)) {                                                                    \
-      ::pointing::internal::ThrowContract(#condition, __FILE__, __LINE__, (message));     \
-    }                                                                                      \
+#define POINTING_CHECK(condition, message)                                            \
+  do {                                                                                \
+    if (!(condition)) {                                                               \
+      ::pointing::internal::ThrowContract(#condition, __FILE__, __LINE__, (message)); \
+    }                                                                                 \
   } while (false)

@@ -102,7 +102,8 @@ struct CameraPose {
 struct Scene {
   int format_version = 1;
   Eigen::Vector3d floor_point = Eigen::Vector3d(0, 1.3, 0);
-  Eigen::Vector3d floor_normal = Eigen::Vector3d(0, -1, 0);  ///< unit, pointing up (away from floor)
+  Eigen::Vector3d floor_normal =
+      Eigen::Vector3d(0, -1, 0);  ///< unit, pointing up (away from floor)
   std::optional<CameraPose> camera_pose;
   std::vector<SceneObject> objects;
 
@@ -127,8 +128,8 @@ struct Take {
 
 struct Dataset {
   std::filesystem::path root;
-  Scene scene;             ///< the dataset's scene.yml
-  std::vector<Take> takes; ///< sorted by subject, then take name
+  Scene scene;              ///< the dataset's scene.yml
+  std::vector<Take> takes;  ///< sorted by subject, then take name
 
   /// The scene that applies to a take: its own if it has one, else the dataset's.
   const Scene& SceneOf(const Take& take) const { return take.scene ? *take.scene : scene; }

@@ -1,0 +1,135 @@
+#include "capture/calibration.h"
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/core/persistence.hpp>
+
+#include "common/check.h"
+
+namespace pointing::capture {
+
+namespace {
+
+cv::FileStorage OpenForRead(const std::filesystem::path& yml) {
+  if (!std::filesystem::exists(yml)) throw FileError(yml.string(), "", "file not found");
+  try {
+    cv::FileStorage fs(yml.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened())
+      throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML");
+    return fs;
+  } catch (const cv::Exception& e) {
+    throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML: " + e.msg);
+  }
+}
+
+cv::Mat ReadMat(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+  const cv::FileNode node = fs[key];
+  if (node.empty() || node.isNone()) throw FileError(file, "key '" + key + "'", "missing");
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception&) {
+    throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
+  }
+  if (m.empty()) throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
+  m.convertTo(m, CV_64F);
+  if (!cv::checkRange(m)) throw FileError(file, "key '" + key + "'", "holds non-finite values");
+  return m;
+}
+
+cv::Matx33d ReadMatx33(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+  const cv::Mat m = ReadMat(fs, file, key);
+  if (m.rows != 3 || m.cols != 3) {
+    throw FileError(
+        file, "key '" + key + "'",
+        "expected a 3x3 matrix, got " + std::to_string(m.rows) + "x" + std::to_string(m.cols));
+  }
+  return cv::Matx33d(m);
+}
+
+cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+  cv::Mat m = ReadMat(fs, file, key);
+  const int n = static_cast<int>(m.total());
+  if ((m.rows != 1 && m.cols != 1) || !(n == 4 || n == 5 || n == 8 || n == 12 || n == 14)) {
+    throw FileError(file, "key '" + key + "'",
+                    "expected 4, 5, 8, 12 or 14 distortion coefficients");
+  }
+  return m.reshape(1, 1).clone();
+}
+
+int ReadPositiveInt(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+  const cv::FileNode node = fs[key];
+  if (node.empty() || node.isNone()) throw FileError(file, "key '" + key + "'", "missing");
+  if (!node.isInt()) throw FileError(file, "key '" + key + "'", "expected an integer");
+  const int v = static_cast<int>(node);
+  if (v <= 0 || v > 100000)
+    throw FileError(file, "key '" + key + "'", "expected a positive image size");
+  return v;
+}
+
+void CheckIntrinsics(const cv::Matx33d& K, const std::string& file, const std::string& key) {
+  if (!(K(0, 0) > 0 && K(1, 1) > 0) || K(2, 2) != 1.0 || K(1, 0) != 0 || K(2, 0) != 0 ||
+      K(2, 1) != 0) {
+    throw FileError(file, "key '" + key + "'",
+                    "expected a camera matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0");
+  }
+}
+
+}  // namespace
+
+StereoCalibration LoadCalibration(const std::filesystem::path& yml) {
+  const std::string file = yml.string();
+  cv::FileStorage fs = OpenForRead(yml);
+  StereoCalibration c;
+  c.image_width = ReadPositiveInt(fs, file, "image_width");
+  c.image_height = ReadPositiveInt(fs, file, "image_height");
+  c.K1 = ReadMatx33(fs, file, "K1");
+  CheckIntrinsics(c.K1, file, "K1");
+  c.D1 = ReadDistortion(fs, file, "D1");
+  c.K2 = ReadMatx33(fs, file, "K2");
+  CheckIntrinsics(c.K2, file, "K2");
+  c.D2 = ReadDistortion(fs, file, "D2");
+  c.R = ReadMatx33(fs, file, "R");
+  const cv::Matx33d RtR = c.R.t() * c.R;
+  if (cv::norm(RtR - cv::Matx33d::eye()) > 1e-4 || cv::determinant(c.R) < 0) {
+    throw FileError(file, "key 'R'", "expected a rotation matrix (orthonormal, det +1)");
+  }
+  const cv::Mat T = ReadMat(fs, file, "T");
+  if (T.total() != 3) throw FileError(file, "key 'T'", "expected a 3-vector (3x1)");
+  c.T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
+  if (!(cv::norm(c.T) > 0)) throw FileError(file, "key 'T'", "expected a non-zero baseline");
+  const cv::FileNode rect = fs["rectified"];
+  if (rect.empty() || rect.isNone())
+    throw FileError(file, "key 'rectified'", "missing (expected 0 or 1)");
+  if (!rect.isInt() || (static_cast<int>(rect) != 0 && static_cast<int>(rect) != 1)) {
+    throw FileError(file, "key 'rectified'", "expected 0 or 1");
+  }
+  c.rectified = static_cast<int>(rect) == 1;
+  if (c.rectified && (cv::countNonZero(c.D1) || cv::countNonZero(c.D2) ||
+                      cv::norm(c.R - cv::Matx33d::eye()) > 1e-9)) {
+    throw FileError(file, "key 'rectified'", "rectified: 1 requires D1 = D2 = 0 and R = I");
+  }
+  return c;
+}
+
+void SaveCalibration(const std::filesystem::path& yml, const StereoCalibration& c) {
+  POINTING_CHECK(c.image_width > 0 && c.image_height > 0, "calibration without an image size");
+  // FileStorage cannot write to a stream of ours; write a sibling temporary, then rename.
+  const std::filesystem::path tmp = yml.string() + ".tmp.yml";
+  {
+    cv::FileStorage fs(tmp.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) throw FileError(yml.string(), "", "cannot write");
+    fs << "image_width" << c.image_width << "image_height" << c.image_height;
+    fs << "K1" << cv::Mat(c.K1) << "D1" << c.D1 << "K2" << cv::Mat(c.K2) << "D2" << c.D2;
+    fs << "R" << cv::Mat(c.R) << "T" << cv::Mat(c.T) << "rectified" << (c.rectified ? 1 : 0);
+    fs.release();
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, yml, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw FileError(yml.string(), "", "cannot rename temporary file into place");
+  }
+}
+
+}  // namespace pointing::capture
