@@ -1,0 +1,65 @@
+#include "common/atomic_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "common/check.h"
+
+namespace fs = std::filesystem;
+
+namespace pointing {
+namespace {
+
+fs::path TempDir() {
+  fs::path d =
+      fs::temp_directory_path() /
+      ("pointing_common_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+       "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(WriteFileAtomically, WritesAndReadsBack) {
+  const fs::path f = TempDir() / "a.txt";
+  WriteFileAtomically(f, std::string("hello\n"));
+  EXPECT_EQ(ReadTextFile(f), "hello\n");
+}
+
+TEST(WriteFileAtomically, FailedWriteLeavesOldFileAndNoTemporary) {
+  const fs::path d = TempDir();
+  const fs::path f = d / "a.txt";
+  WriteFileAtomically(f, std::string("old"));
+  EXPECT_THROW(WriteFileAtomically(f,
+                                   [](std::ostream& out) {
+                                     out << "half";
+                                     throw std::runtime_error("boom");
+                                   }),
+               std::runtime_error);
+  EXPECT_EQ(ReadTextFile(f), "old");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+}
+
+TEST(WriteFileAtomically, UnwritableFolderThrowsFileError) {
+  EXPECT_THROW(WriteFileAtomically("/nonexistent_dir_xyz/a.txt", std::string("x")), FileError);
+}
+
+TEST(Check, ThrowsInvalidArgumentNamingCondition) {
+  try {
+    POINTING_CHECK(1 + 1 == 3, "arithmetic");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1 + 1 == 3"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("arithmetic"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace pointing
