@@ -1,0 +1,157 @@
+#include "direction/estimators.h"
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "common/check.h"
+
+namespace pointing::direction {
+
+using dataset::Hand;
+
+bool EstimatorOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (!(arm_length_m > 0.0 && std::isfinite(arm_length_m))) return fail("arm_length_m must be > 0");
+  if (!shoulder_offset_m.allFinite()) return fail("shoulder_offset_m must be finite");
+  if (!(min_ray_length_m >= 0.0)) return fail("min_ray_length_m must be >= 0");
+  return true;
+}
+
+std::optional<Eigen::Vector3d> ShoulderOf(const BodyParts& parts, Hand side,
+                                          const EstimatorOptions& options) {
+  if (side == Hand::kNone) return std::nullopt;
+  if (const auto& s = parts.Shoulder(side)) return *s;
+  if (!options.estimate_shoulder || !parts.head) return std::nullopt;
+  // Facing the camera, the person's right side is at camera -x.
+  const double lateral =
+      side == Hand::kRight ? -options.shoulder_offset_m.x() : options.shoulder_offset_m.x();
+  return *parts.head +
+         Eigen::Vector3d(lateral, options.shoulder_offset_m.y(), options.shoulder_offset_m.z());
+}
+
+Hand ChoosePointingHand(const BodyParts& parts, const EstimatorOptions& options) {
+  double best = -1.0;
+  Hand chosen = Hand::kNone;
+  for (Hand side : {Hand::kRight, Hand::kLeft}) {
+    const auto& hand = parts.Hand(side);
+    if (!hand) continue;
+    std::optional<Eigen::Vector3d> base = ShoulderOf(parts, side, options);
+    if (!base && parts.head) base = *parts.head;
+    const double extension = base ? (*hand - *base).norm() : 0.0;
+    if (extension > best) {
+      best = extension;
+      chosen = side;
+    }
+  }
+  return chosen;
+}
+
+std::optional<Eigen::Vector3d> ProjectOntoHemisphere(const Eigen::Vector3d& shoulder,
+                                                     const Eigen::Vector3d& hand, double radius_m) {
+  const Eigen::Vector3d d = hand - shoulder;
+  const double n = d.norm();
+  if (!(n > 1e-9)) return std::nullopt;
+  return shoulder + radius_m * d / n;  // eq. 1 meets the sphere at distance radius_m
+}
+
+namespace {
+
+Hand SideOf(const DirectionInput& input, const EstimatorOptions& options) {
+  return input.pointing_hand != Hand::kNone ? input.pointing_hand
+                                            : ChoosePointingHand(input.parts, options);
+}
+
+class Base : public DirectionEstimator {
+ public:
+  Base(std::string_view name, const EstimatorOptions& options) : name_(name), options_(options) {}
+  std::string_view name() const override { return name_; }
+
+ protected:
+  std::optional<Ray> Line(const std::optional<Eigen::Vector3d>& from,
+                          const std::optional<Eigen::Vector3d>& through) const {
+    if (!from || !through) return std::nullopt;
+    return Ray::Through(*from, *through, options_.min_ray_length_m);
+  }
+  std::string_view name_;
+  EstimatorOptions options_;
+};
+
+class HeadHand final : public Base {
+ public:
+  using Base::Base;
+  std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    return Line(in.parts.head, in.parts.Hand(SideOf(in, options_)));
+  }
+};
+
+class ShoulderHand final : public Base {
+ public:
+  using Base::Base;
+  std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    const Hand side = SideOf(in, options_);
+    return Line(ShoulderOf(in.parts, side, options_), in.parts.Hand(side));
+  }
+};
+
+class ElbowHand final : public Base {
+ public:
+  using Base::Base;
+  std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    const Hand side = SideOf(in, options_);
+    return Line(in.parts.Elbow(side), in.parts.Hand(side));
+  }
+};
+
+class Projection final : public Base {
+ public:
+  using Base::Base;
+  std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    const Hand side = SideOf(in, options_);
+    const auto shoulder = ShoulderOf(in.parts, side, options_);
+    const auto& hand = in.parts.Hand(side);
+    if (!shoulder || !hand) return std::nullopt;
+    const double radius = in.arm_length_m.value_or(options_.arm_length_m);
+    return Line(in.parts.head, ProjectOntoHemisphere(*shoulder, *hand, radius));  // eq. 2
+  }
+};
+
+class Hmm final : public Base {
+ public:
+  Hmm(std::string_view name, const EstimatorOptions& options, bool posterior)
+      : Base(name, options), posterior_(posterior) {}
+  std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    return Line(in.parts.head, posterior_ ? in.mapped_hand_posterior : in.mapped_hand);
+  }
+
+ private:
+  bool posterior_;
+};
+
+constexpr std::array<std::string_view, 6> kNames = {"head_hand",  "shoulder_hand", "elbow_hand",
+                                                    "projection", "hmm",           "hmm_posterior"};
+
+}  // namespace
+
+std::span<const std::string_view> EstimatorNames() { return kNames; }
+
+std::unique_ptr<DirectionEstimator> MakeEstimator(std::string_view name,
+                                                  const EstimatorOptions& options) {
+  std::string why;
+  POINTING_CHECK(options.IsValid(&why), "EstimatorOptions: " + why);
+  if (name == kNames[0]) return std::make_unique<HeadHand>(kNames[0], options);
+  if (name == kNames[1]) return std::make_unique<ShoulderHand>(kNames[1], options);
+  if (name == kNames[2]) return std::make_unique<ElbowHand>(kNames[2], options);
+  if (name == kNames[3]) return std::make_unique<Projection>(kNames[3], options);
+  if (name == kNames[4]) return std::make_unique<Hmm>(kNames[4], options, false);
+  if (name == kNames[5]) return std::make_unique<Hmm>(kNames[5], options, true);
+  std::string known;
+  for (auto n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("unknown direction estimator '" + std::string(name) +
+                              "' (known: " + known + ")");
+}
+
+}  // namespace pointing::direction
