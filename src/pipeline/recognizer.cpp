@@ -1,0 +1,121 @@
+#include "pipeline/recognizer.h"
+
+#include <sstream>
+
+#include "common/check.h"
+
+namespace pointing::pipeline {
+
+LabelPhaseProvider::LabelPhaseProvider(const std::vector<dataset::LabelRow>& labels) {
+  for (const auto& l : labels) by_frame_[l.frame] = l;
+}
+
+PhaseEstimate LabelPhaseProvider::Step(const dataset::TrackRow& row) {
+  PhaseEstimate e;
+  const auto it = by_frame_.find(row.frame);
+  if (it == by_frame_.end()) return e;
+  e.phase = it->second.phase;
+  e.pointing_hand = it->second.hand;
+  return e;
+}
+
+bool RecognizerOptions::IsValid(std::string* why) const {
+  auto known = [](const std::string& name) {
+    for (auto n : direction::EstimatorNames())
+      if (n == name) return true;
+    return false;
+  };
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (!known(estimator)) return fail("unknown estimator '" + estimator + "'");
+  if (!fallback_estimator.empty() && !known(fallback_estimator))
+    return fail("unknown fallback_estimator '" + fallback_estimator + "'");
+  std::string sub;
+  if (!estimators.IsValid(&sub)) return fail("estimators: " + sub);
+  if (!task.IsValid(&sub)) return fail("task: " + sub);
+  if (!events.IsValid(&sub)) return fail("events: " + sub);
+  return true;
+}
+
+std::string RecognizerSummary::BriefReport() const {
+  std::ostringstream s;
+  s << frames << " frames, " << frames_with_ray << " with a ray (" << fallback_frames
+    << " from the fallback), " << events.gestures << " gestures; events: " << events.phase
+    << " phase, " << events.target_selected << " target_selected, " << events.guidance
+    << " guidance, " << events.cursor << " cursor";
+  return s.str();
+}
+
+Recognizer::Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> provider,
+                       const RecognizerOptions& options)
+    : scene_(std::move(scene)),
+      provider_(std::move(provider)),
+      options_(options),
+      events_(options.events) {
+  std::string why;
+  POINTING_CHECK(options_.IsValid(&why), "RecognizerOptions: " + why);
+  POINTING_CHECK(provider_ != nullptr, "Recognizer: null phase provider");
+  estimator_ = direction::MakeEstimator(options_.estimator, options_.estimators);
+  if (!options_.fallback_estimator.empty() && options_.fallback_estimator != options_.estimator)
+    fallback_ = direction::MakeEstimator(options_.fallback_estimator, options_.estimators);
+  if (scene_.camera_pose) X_robot_camera_ = direction::RobotFromCamera(*scene_.camera_pose);
+}
+
+RecognizedFrame Recognizer::Process(const dataset::TrackRow& row) {
+  RecognizedFrame out;
+  out.frame = row.frame;
+  out.time_s = row.time_s;
+  out.estimate = provider_->Step(row);
+
+  direction::DirectionInput in;
+  in.parts = direction::BodyParts::FromTrackRow(row);
+  in.pointing_hand = out.estimate.pointing_hand != dataset::Hand::kNone
+                         ? out.estimate.pointing_hand
+                         : direction::ChoosePointingHand(in.parts, options_.estimators);
+  in.mapped_hand = out.estimate.mapped_hand_camera;
+  in.mapped_hand_posterior = out.estimate.mapped_hand_posterior_camera;
+  in.arm_length_m = out.estimate.arm_length_m;
+  // A provider's shoulder estimate fills an unobserved shoulder of the pointing side.
+  if (out.estimate.shoulder_camera) {
+    if (in.pointing_hand == dataset::Hand::kLeft && !in.parts.left_shoulder)
+      in.parts.left_shoulder = out.estimate.shoulder_camera;
+    if (in.pointing_hand == dataset::Hand::kRight && !in.parts.right_shoulder)
+      in.parts.right_shoulder = out.estimate.shoulder_camera;
+  }
+  out.pointing_hand = in.pointing_hand;
+
+  out.ray_camera = estimator_->Estimate(in);
+  if (out.ray_camera) {
+    out.estimator_used = estimator_->name();
+  } else if (fallback_) {
+    out.ray_camera = fallback_->Estimate(in);
+    if (out.ray_camera) {
+      out.estimator_used = fallback_->name();
+      ++summary_.fallback_frames;
+    }
+  }
+  if (out.ray_camera) {
+    ++summary_.frames_with_ray;
+    out.task = direction::ResolveTask(*out.ray_camera, scene_, options_.task);
+  }
+  ++summary_.frames;
+
+  FrameState state;
+  state.frame = row.frame;
+  state.time_s = row.time_s;
+  state.phase = out.estimate.phase;
+  state.ray_camera = out.ray_camera;
+  state.task = out.task;
+  out.events = events_.Update(state);
+  return out;
+}
+
+RecognizerSummary Recognizer::summary() const {
+  RecognizerSummary s = summary_;
+  s.events = events_.counts();
+  return s;
+}
+
+}  // namespace pointing::pipeline

@@ -1,0 +1,114 @@
+// The track-level recognizer: per-frame body parts (a take's tracks.csv, or the tracker) plus a
+// phase / mapped-hand provider (the cascade, or a take's labels) -> direction -> task -> events.
+//
+// The provider interface is what the cascade (src/hmm) plugs into; LabelPhaseProvider replays a
+// take's labels.csv so the direction, task and event layers can run before the cascade does.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dataset/types.h"
+#include "direction/estimators.h"
+#include "direction/task.h"
+#include "pipeline/events.h"
+
+namespace pointing::pipeline {
+
+/// What a provider knows about one frame.
+struct PhaseEstimate {
+  dataset::Phase phase = dataset::Phase::kNonGesture;
+  dataset::Hand pointing_hand = dataset::Hand::kNone;           ///< kNone: the estimators choose
+  std::optional<Eigen::Vector3d> mapped_hand_camera;            ///< stage-1 mu(q_t)
+  std::optional<Eigen::Vector3d> mapped_hand_posterior_camera;  ///< stage-1 posterior hand
+  std::optional<Eigen::Vector3d> shoulder_camera;  ///< the pointing shoulder, when estimated
+  std::optional<double> arm_length_m;              ///< estimated arm length, metres
+  /// log p(O | lambda) for non_gesture, move_to, point_to (the paper's Fig. 16), if known.
+  std::optional<std::array<double, 3>> log_likelihoods;
+};
+
+class PhaseProvider {
+ public:
+  virtual ~PhaseProvider() = default;
+  virtual std::string_view name() const = 0;
+  /// Called once per frame, in time order.
+  virtual PhaseEstimate Step(const dataset::TrackRow& row) = 0;
+};
+
+/// Phases and pointing hands from labels.csv (ground truth); frames without a label row are
+/// non_gesture. No mapped hand: the `hmm` estimators fall back.
+class LabelPhaseProvider final : public PhaseProvider {
+ public:
+  explicit LabelPhaseProvider(const std::vector<dataset::LabelRow>& labels);
+  std::string_view name() const override { return "labels"; }
+  PhaseEstimate Step(const dataset::TrackRow& row) override;
+
+ private:
+  std::map<std::int64_t, dataset::LabelRow> by_frame_;
+};
+
+struct RecognizerOptions {
+  /// Direction estimator (direction/estimators.h names). `hmm` is the paper's method; the
+  /// evaluation (issue 7) decides the shipped default.
+  std::string estimator = "hmm";
+  /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
+  std::string fallback_estimator = "head_hand";
+  direction::EstimatorOptions estimators;
+  direction::TaskOptions task;
+  EventGeneratorOptions events;
+
+  bool IsValid(std::string* why = nullptr) const;
+};
+
+/// Everything about one processed frame.
+struct RecognizedFrame {
+  std::int64_t frame = 0;
+  double time_s = 0.0;
+  PhaseEstimate estimate;
+  dataset::Hand pointing_hand = dataset::Hand::kNone;  ///< the hand the ray was built from
+  std::optional<direction::Ray> ray_camera;
+  std::string estimator_used;  ///< estimator or fallback_estimator; empty without a ray
+  std::optional<direction::TaskResolution> task;
+  std::vector<Event> events;
+};
+
+struct RecognizerSummary {
+  std::int64_t frames = 0;
+  std::int64_t frames_with_ray = 0;
+  std::int64_t fallback_frames = 0;  ///< rays from fallback_estimator
+  EventCounts events;
+  std::string BriefReport() const;
+};
+
+class Recognizer {
+ public:
+  /// @throws std::invalid_argument for invalid options, an unknown estimator name, or a null
+  /// provider.
+  Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> provider,
+             const RecognizerOptions& options = {});
+
+  RecognizedFrame Process(const dataset::TrackRow& row);
+
+  /// X_robot_camera when the scene has a camera_pose.
+  const std::optional<Eigen::Isometry3d>& X_robot_camera() const { return X_robot_camera_; }
+  const dataset::Scene& scene() const { return scene_; }
+  RecognizerSummary summary() const;
+
+ private:
+  dataset::Scene scene_;
+  std::unique_ptr<PhaseProvider> provider_;
+  RecognizerOptions options_;
+  std::unique_ptr<direction::DirectionEstimator> estimator_;
+  std::unique_ptr<direction::DirectionEstimator> fallback_;
+  EventGenerator events_;
+  std::optional<Eigen::Isometry3d> X_robot_camera_;
+  RecognizerSummary summary_;
+};
+
+}  // namespace pointing::pipeline

@@ -1,0 +1,185 @@
+#include "pipeline/recognizer.h"
+
+#include <gtest/gtest.h>
+
+namespace pointing::pipeline {
+namespace {
+
+using dataset::Hand;
+using dataset::Phase;
+using dataset::Task;
+
+dataset::Scene ExampleScene() {
+  dataset::Scene s;  // the recording format's example (issue 2), floor 1.3 m below the lens
+  s.camera_pose = dataset::CameraPose{1.3, 0.0};
+  dataset::SceneObject tv;
+  tv.id = "tv";
+  tv.kind = dataset::SceneObject::Kind::kScreen;
+  tv.center = {1.6, 0.0, 0.8};
+  tv.size = {0.9, 0.55, 0.05};
+  s.objects.push_back(tv);
+  dataset::SceneObject frame;
+  frame.id = "picture_frame";
+  frame.center = {-2.2, -0.5, 2.0};
+  frame.size = {0.03, 0.3, 0.4};
+  s.objects.push_back(frame);
+  return s;
+}
+
+// A person at z = 3 m facing the camera points with the right hand (camera -x side) at `target`,
+// with the hand's centroid on the eye-target line (so head_hand is exact) at 0.6 m from the
+// shoulder: 10 rest frames, 5 move_to, 10 point_to, 5 rest, at 10 frames/s.
+struct SyntheticTake {
+  std::vector<dataset::TrackRow> tracks;
+  std::vector<dataset::LabelRow> labels;
+};
+
+SyntheticTake Take(const Eigen::Vector3d& target, Task task, const std::string& id,
+                   std::int64_t first_frame = 0) {
+  SyntheticTake t;
+  const Eigen::Vector3d head(0.1, -0.35, 3.0), shoulder = head + Eigen::Vector3d(-0.17, 0.22, 0.08);
+  const Eigen::Vector3d rest = shoulder + Eigen::Vector3d(-0.05, 0.6, 0.0);
+  // The point on the head->target line at 0.6 m from the shoulder.
+  const Eigen::Vector3d d = (target - head).normalized();
+  const double b = d.dot(head - shoulder), c = (head - shoulder).squaredNorm() - 0.36;
+  const Eigen::Vector3d pointing = head + (-b + std::sqrt(b * b - c)) * d;
+  for (int i = 0; i < 30; ++i) {
+    const std::int64_t f = first_frame + i;
+    dataset::TrackRow row;
+    row.frame = f;
+    row.time_s = f * 0.1;
+    row.head = head;
+    row.left_hand = head + Eigen::Vector3d(0.2, 0.8, 0.0);
+    Phase phase = Phase::kNonGesture;
+    double s = 0.0;
+    if (i >= 10 && i < 15) {
+      phase = Phase::kMoveTo;
+      s = (i - 9) / 5.0;
+    } else if (i >= 15 && i < 25) {
+      phase = Phase::kPointTo;
+      s = 1.0;
+    }
+    row.right_hand = rest + s * (pointing - rest);
+    t.tracks.push_back(row);
+    dataset::LabelRow l;
+    l.frame = f;
+    l.phase = phase;
+    if (phase != Phase::kNonGesture) {
+      l.task = task;
+      l.target = id;
+      l.target_point = target;
+      l.hand = Hand::kRight;
+      l.scale = dataset::Scale::kLarge;
+    }
+    t.labels.push_back(l);
+  }
+  return t;
+}
+
+std::vector<Event> RunTake(const SyntheticTake& take, const RecognizerOptions& options = {},
+                           RecognizerSummary* summary = nullptr) {
+  Recognizer r(ExampleScene(), std::make_unique<LabelPhaseProvider>(take.labels), options);
+  std::vector<Event> events;
+  for (const auto& row : take.tracks) {
+    const auto f = r.Process(row);
+    events.insert(events.end(), f.events.begin(), f.events.end());
+  }
+  if (summary) *summary = r.summary();
+  return events;
+}
+
+TEST(Recognizer, SelectsTheLabelledTarget) {
+  RecognizerSummary summary;
+  const auto events =
+      RunTake(Take({-2.2, -0.5, 2.0}, Task::kTargetSelection, "picture_frame"), {}, &summary);
+  int selected = 0;
+  for (const auto& e : events) {
+    if (const auto* s = std::get_if<TargetSelectedEvent>(&e.body)) {
+      ++selected;
+      EXPECT_EQ(s->target, "picture_frame");
+      EXPECT_GE(e.frame, 17);  // 0.2 s into Point_To at 10 frames/s
+    }
+  }
+  EXPECT_EQ(selected, 1);
+  EXPECT_EQ(summary.frames, 30);
+  EXPECT_EQ(summary.frames_with_ray, 30);
+  EXPECT_EQ(summary.fallback_frames, 30);  // the labels give no mapped hand: head_hand
+  EXPECT_EQ(summary.events.gestures, 1);
+}
+
+TEST(Recognizer, GuidanceNearTheLabelledFloorPoint) {
+  const Eigen::Vector3d floor_target(-0.8, 1.3, 1.2);
+  const auto events = RunTake(Take(floor_target, Task::kRobotGuidance, ""));
+  int guidance = 0;
+  for (const auto& e : events) {
+    if (const auto* g = std::get_if<GuidanceEvent>(&e.body)) {
+      ++guidance;
+      ASSERT_TRUE(g->floor_point_camera);
+      EXPECT_LT((*g->floor_point_camera - floor_target).norm(), 0.5);
+    }
+    EXPECT_FALSE(std::holds_alternative<TargetSelectedEvent>(e.body));
+  }
+  EXPECT_EQ(guidance, 1);
+}
+
+TEST(Recognizer, CursorEventsForTheScreenGesture) {
+  const Eigen::Vector3d screen_point(1.5, 0.1, 0.825);
+  const auto events = RunTake(Take(screen_point, Task::kVirtualMouse, "tv"));
+  int cursors = 0;
+  for (const auto& e : events) {
+    if (const auto* c = std::get_if<CursorEvent>(&e.body)) {
+      ++cursors;
+      EXPECT_EQ(c->cursor.screen, "tv");
+    }
+    EXPECT_FALSE(std::holds_alternative<TargetSelectedEvent>(e.body));
+  }
+  // Every Point_To frame lands on the screen (the Move_To frames sweep up from the rest pose).
+  EXPECT_GE(cursors, 10);
+  EXPECT_LE(cursors, 15);
+}
+
+TEST(Recognizer, MappedHandFromTheProviderIsUsed) {
+  // A provider that reports a mapped hand straight towards the tv centre.
+  class Fixed final : public PhaseProvider {
+   public:
+    std::string_view name() const override { return "fixed"; }
+    PhaseEstimate Step(const dataset::TrackRow& row) override {
+      PhaseEstimate e;
+      e.phase = Phase::kPointTo;
+      e.pointing_hand = Hand::kRight;
+      e.mapped_hand_camera =
+          *row.head + 0.6 * (Eigen::Vector3d(1.6, 0.0, 0.825) - *row.head).normalized();
+      return e;
+    }
+  };
+  const auto take = Take({-2.2, -0.5, 2.0}, Task::kTargetSelection, "picture_frame");
+  Recognizer r(ExampleScene(), std::make_unique<Fixed>());
+  const auto f = r.Process(take.tracks[20]);
+  EXPECT_EQ(f.estimator_used, "hmm");
+  ASSERT_TRUE(f.task);
+  EXPECT_EQ(f.task->task, Task::kVirtualMouse);
+  EXPECT_NEAR(f.task->cursor->u, 0.5, 1e-9);
+  ASSERT_TRUE(r.X_robot_camera());
+}
+
+TEST(Recognizer, BadOptionsThrow) {
+  RecognizerOptions o;
+  o.estimator = "nose_hand";
+  EXPECT_THROW(
+      Recognizer(ExampleScene(),
+                 std::make_unique<LabelPhaseProvider>(std::vector<dataset::LabelRow>{}), o),
+      std::invalid_argument);
+  EXPECT_THROW(Recognizer(ExampleScene(), nullptr), std::invalid_argument);
+}
+
+TEST(RecognizerSummary, BriefReportNamesTheCounts) {
+  RecognizerSummary s;
+  s.frames = 12;
+  s.events.cursor = 3;
+  const std::string r = s.BriefReport();
+  EXPECT_NE(r.find("12 frames"), std::string::npos);
+  EXPECT_NE(r.find("3 cursor"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pointing::pipeline
