@@ -1,0 +1,129 @@
+#include "detect/hands.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "common/check.h"
+
+namespace pointing::detect {
+
+HandDetector::HandDetector(const HandDetectorOptions& options) : options_(options) {
+  POINTING_CHECK(options.opening_px >= 1, "HandDetectorOptions::opening_px must be >= 1");
+  POINTING_CHECK(options.min_blob_area_m2 > 0.0,
+                 "HandDetectorOptions::min_blob_area_m2 must be > 0");
+}
+
+cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCamera& camera) const {
+  const int m = static_cast<int>(camera.Pixels(options_.margin_m, person.depth_m));
+  return cv::Rect(person.box.x - m, person.box.y - m, person.box.width + 2 * m,
+                  person.box.height + m) &
+         cv::Rect(0, 0, camera.width, camera.height);
+}
+
+std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& skin,
+                                          const cv::Rect& region,
+                                          const std::vector<cv::Rect>& exclude, double depth_hint_m,
+                                          const StereoCamera& camera, DepthProvider* depth) {
+  std::vector<HandBlob> blobs;
+  mask_rect_ = skin.Classify(bgr, region, &scores_);
+  if (mask_rect_.empty()) {
+    mask_.release();
+    return blobs;
+  }
+  cv::threshold(scores_, mask_, skin.threshold() - 1, 255, cv::THRESH_BINARY);
+  for (const auto& e : exclude) {
+    const cv::Rect local = (e & mask_rect_) - mask_rect_.tl();
+    if (!local.empty()) mask_(local).setTo(0);
+  }
+  const int k =
+      std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
+  if (k > 1) {
+    cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  }
+  const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
+  const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);
+  const double min_area = options_.min_blob_area_m2 * px_per_m * px_per_m;
+  for (int i = 1; i < n; ++i) {
+    const int area = stats_.at<int>(i, cv::CC_STAT_AREA);
+    if (area < min_area) continue;
+    HandBlob blob;
+    blob.area_px = area;
+    blob.box =
+        cv::Rect(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
+                 stats_.at<int>(i, cv::CC_STAT_WIDTH), stats_.at<int>(i, cv::CC_STAT_HEIGHT)) +
+        mask_rect_.tl();
+    blob.centre_px = cv::Point2d(centroids_.at<double>(i, 0) + mask_rect_.x,
+                                 centroids_.at<double>(i, 1) + mask_rect_.y);
+    blob.depth_m = depth_hint_m;
+    blobs.push_back(blob);
+  }
+  std::sort(blobs.begin(), blobs.end(),
+            [](const HandBlob& a, const HandBlob& b) { return a.area_px > b.area_px; });
+  // 3D of the largest few blobs from the median depth of their own pixels.
+  if (blobs.size() > 4) blobs.resize(4);
+  std::vector<float> values;
+  std::vector<HandBlob> kept;
+  for (auto& blob : blobs) {
+    if (depth != nullptr) {
+      cv::Mat z;
+      const cv::Rect zr = depth->Roi(blob.box, depth_hint_m - options_.max_depth_offset_m,
+                                     depth_hint_m + options_.max_depth_offset_m, &z);
+      values.clear();
+      for (int r = 0; r < zr.height; ++r) {
+        const float* zp = z.ptr<float>(r);
+        const int* lp = labels_.ptr<int>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
+        const auto* mp = mask_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
+        for (int c = 0; c < zr.width; ++c) {
+          if (mp[c] && lp[c] > 0 && std::isfinite(zp[c])) values.push_back(zp[c]);
+        }
+      }
+      // Enough measured pixels (a tenth of the blob) -> the blob's own depth.
+      if (values.size() >= std::max<std::size_t>(5, static_cast<std::size_t>(blob.area_px / 10))) {
+        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+        blob.depth_m = values[values.size() / 2];
+        blob.depth_measured = true;
+      }
+    }
+    if (blob.depth_measured &&
+        std::abs(blob.depth_m - depth_hint_m) > options_.max_depth_offset_m) {
+      continue;
+    }
+    blob.p_camera = camera.Backproject(blob.centre_px.x, blob.centre_px.y, blob.depth_m);
+    kept.push_back(blob);
+  }
+  return kept;
+}
+
+HandDetection HandDetector::Detect(const cv::Mat& bgr, const SkinModel& skin,
+                                   const PersonRegion& person, const cv::Rect& face_box,
+                                   const StereoCamera& camera, DepthProvider* depth) {
+  HandDetection detection;
+  const double s = options_.face_exclusion_scale;
+  const cv::Rect face_excluded(static_cast<int>(face_box.x - 0.5 * (s - 1.0) * face_box.width),
+                               static_cast<int>(face_box.y - 0.5 * (s - 1.0) * face_box.height),
+                               static_cast<int>(s * face_box.width),
+                               static_cast<int>(s * face_box.height));
+  std::vector<HandBlob> blobs = Blobs(bgr, skin, SearchRegion(person, camera), {face_excluded},
+                                      person.depth_m, camera, depth);
+  detection.blobs = static_cast<int>(blobs.size());
+  if (blobs.size() > 2) blobs.resize(2);
+  const double face_x = face_box.x + 0.5 * face_box.width;
+  // Image-right of the face is the person's left when they face the camera.
+  auto is_left = [&](const HandBlob& b) {
+    return (b.centre_px.x > face_x) == options_.person_faces_camera;
+  };
+  if (blobs.size() == 2) {
+    const bool first_is_more_right = blobs[0].centre_px.x > blobs[1].centre_px.x;
+    const HandBlob& image_right = first_is_more_right ? blobs[0] : blobs[1];
+    const HandBlob& image_left = first_is_more_right ? blobs[1] : blobs[0];
+    detection.left = options_.person_faces_camera ? image_right : image_left;
+    detection.right = options_.person_faces_camera ? image_left : image_right;
+  } else if (blobs.size() == 1) {
+    (is_left(blobs[0]) ? detection.left : detection.right) = blobs[0];
+  }
+  return detection;
+}
+
+}  // namespace pointing::detect

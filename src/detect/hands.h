@@ -1,0 +1,79 @@
+// Hands (paper section 3.1): every pixel of the person region is classified with the face's skin
+// model, a morphological opening removes small blobs, the two largest remaining blobs are the
+// hands, left or right by their side of the face, centred by image moments, placed in 3D with the
+// median depth of their pixels.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "detect/camera.h"
+#include "detect/depth.h"
+#include "detect/person.h"
+#include "detect/skin.h"
+
+namespace pointing::detect {
+
+struct HandDetectorOptions {
+  /// The person box is widened by this on each side and at the top: a stretched arm's hand may
+  /// have no depth and fall outside the depth component, metres at the person's depth.
+  double margin_m = 0.35;
+  /// Side of the square opening kernel, pixels at 640x480 (scaled with the image width).
+  int opening_px = 3;
+  /// Blobs smaller than this frontal area are dropped, m^2 (a hand is ~0.008 m^2 seen from the
+  /// front; a fist or a hand seen edge-on ~0.003).
+  double min_blob_area_m2 = 0.0012;
+  /// The face box enlarged by this factor is not searched (the face is not a hand).
+  double face_exclusion_scale = 1.25;
+  /// A blob whose measured depth is further than this from the person's is not theirs, metres.
+  double max_depth_offset_m = 1.2;
+  /// The person faces the camera: their left hand is on the image's right (larger x).
+  bool person_faces_camera = true;
+};
+
+struct HandBlob {
+  cv::Point2d centre_px;        ///< image-moment centre, full-resolution pixels
+  double area_px = 0.0;         ///< skin pixels of the blob
+  cv::Rect box;                 ///< bounding box, pixels
+  bool depth_measured = false;  ///< depth from the blob's own pixels (else the person's)
+  double depth_m = 0.0;
+  Eigen::Vector3d p_camera = Eigen::Vector3d::Zero();  ///< centre in 3D, metres
+};
+
+struct HandDetection {
+  std::optional<HandBlob> left;  ///< the person's left hand
+  std::optional<HandBlob> right;
+  int blobs = 0;  ///< blobs that survived opening and the size test
+};
+
+class HandDetector {
+ public:
+  explicit HandDetector(const HandDetectorOptions& options = {});
+
+  /// Hands of `person` whose face is `face_box`, in a BGR image.
+  HandDetection Detect(const cv::Mat& bgr, const SkinModel& skin, const PersonRegion& person,
+                       const cv::Rect& face_box, const StereoCamera& camera, DepthProvider* depth);
+
+  /// All skin blobs of `region` (except `exclude`), largest first, each placed in 3D using
+  /// depths near `depth_hint_m` (the person's depth).
+  std::vector<HandBlob> Blobs(const cv::Mat& bgr, const SkinModel& skin, const cv::Rect& region,
+                              const std::vector<cv::Rect>& exclude, double depth_hint_m,
+                              const StereoCamera& camera, DepthProvider* depth);
+
+  /// The region searched by Detect for a person (the widened box), full-resolution pixels.
+  cv::Rect SearchRegion(const PersonRegion& person, const StereoCamera& camera) const;
+
+  /// The binary skin mask (255 = skin, after opening) of the last call and its rectangle.
+  const cv::Mat& skin_mask() const { return mask_; }
+  const cv::Rect& skin_rect() const { return mask_rect_; }
+
+ private:
+  HandDetectorOptions options_;
+  cv::Mat scores_, mask_, labels_, stats_, centroids_;
+  cv::Rect mask_rect_;
+};
+
+}  // namespace pointing::detect

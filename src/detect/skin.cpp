@@ -1,0 +1,175 @@
+#include "detect/skin.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "common/check.h"
+
+namespace pointing::detect {
+
+double Bhattacharyya(const ChromaHistogram& a, const ChromaHistogram& b) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += std::sqrt(static_cast<double>(a[i]) * b[i]);
+  return std::min(1.0, sum);
+}
+
+SkinModel::SkinModel(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance,
+                     const SkinModelOptions& options)
+    : options_(options), mean_(mean_crcb), covariance_(covariance) {
+  POINTING_CHECK(options.max_distance > 0.0, "SkinModelOptions::max_distance must be > 0");
+  POINTING_CHECK(options.covariance_inflation >= 1.0, "covariance_inflation must be >= 1");
+  covariance_(0, 0) = std::max(covariance_(0, 0), options.variance_floor);
+  covariance_(1, 1) = std::max(covariance_(1, 1), options.variance_floor);
+  const double det = covariance_.determinant();
+  POINTING_CHECK(det > 0.0, "SkinModel: covariance must be positive definite");
+  information_ = (options.covariance_inflation * covariance_).inverse();
+  BuildTable();
+}
+
+void SkinModel::BuildTable() {
+  lut_.assign(256 * 256, 0);
+  const double max2 = options_.max_distance * options_.max_distance;
+  threshold_ = static_cast<std::uint8_t>(std::max(1.0, std::floor(255.0 * std::exp(-0.5 * max2))));
+  for (int cr = 0; cr < 256; ++cr) {
+    for (int cb = 0; cb < 256; ++cb) {
+      const Eigen::Vector2d d(cr - mean_.x(), cb - mean_.y());
+      const double d2 = d.dot(information_ * d);
+      if (d2 > max2) continue;
+      lut_[(cr << 8) | cb] = static_cast<std::uint8_t>(
+          std::max<double>(threshold_, std::lround(255.0 * std::exp(-0.5 * d2))));
+    }
+  }
+}
+
+double SkinModel::Distance2(int b, int g, int r) const {
+  const int y = (77 * r + 150 * g + 29 * b) >> 8;
+  int cb = 0;
+  const int cr = Chroma(b, r, y, &cb);
+  const Eigen::Vector2d d(cr - mean_.x(), cb - mean_.y());
+  return d.dot(information_ * d);
+}
+
+std::optional<SkinModel> SkinModel::FromFace(const cv::Mat& bgr, const cv::Rect& face,
+                                             const SkinModelOptions& options) {
+  POINTING_CHECK(bgr.type() == CV_8UC3, "SkinModel::FromFace needs a CV_8UC3 BGR image");
+  POINTING_CHECK(options.inner_fraction > 0.0 && options.inner_fraction <= 1.0,
+                 "SkinModelOptions::inner_fraction must be in (0, 1]");
+  POINTING_CHECK(options.histogram_bins >= 4 && options.histogram_bins <= 256 &&
+                     256 % options.histogram_bins == 0,
+                 "SkinModelOptions::histogram_bins must divide 256");
+  const int iw = static_cast<int>(face.width * options.inner_fraction);
+  const int ih = static_cast<int>(face.height * options.inner_fraction);
+  const cv::Rect inner =
+      cv::Rect(face.x + (face.width - iw) / 2, face.y + (face.height - ih) / 2, iw, ih) &
+      cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (inner.area() < options.min_pixels) return std::nullopt;
+  // Chroma of the usable pixels.
+  std::vector<Eigen::Vector2d> chroma;
+  chroma.reserve(inner.area());
+  const int bins = options.histogram_bins;
+  const int shift = static_cast<int>(std::lround(std::log2(256 / bins)));
+  std::vector<float> histogram(bins * bins, 0.f);
+  for (int r = inner.y; r < inner.br().y; ++r) {
+    const auto* p = bgr.ptr<cv::Vec3b>(r);
+    for (int c = inner.x; c < inner.br().x; ++c) {
+      const int b = p[c][0], g = p[c][1], red = p[c][2];
+      const int y = (77 * red + 150 * g + 29 * b) >> 8;
+      if (y < options.min_luma || y > options.max_luma) continue;
+      int cb = 0;
+      const int cr = Chroma(b, red, y, &cb);
+      chroma.emplace_back(cr, cb);
+      histogram[(cr >> shift) * bins + (cb >> shift)] += 1.f;
+    }
+  }
+  if (static_cast<int>(chroma.size()) < options.min_pixels) return std::nullopt;
+  // Jones-Rehg style histogram: keep the pixels of the dominant bins.
+  const float peak = *std::max_element(histogram.begin(), histogram.end());
+  std::vector<char> keep(chroma.size(), 0);
+  int kept = 0;
+  for (std::size_t i = 0; i < chroma.size(); ++i) {
+    const int cr = static_cast<int>(chroma[i].x()), cb = static_cast<int>(chroma[i].y());
+    if (histogram[(cr >> shift) * bins + (cb >> shift)] >= options.mode_fraction * peak) {
+      keep[i] = 1;
+      ++kept;
+    }
+  }
+  if (kept < options.min_pixels) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();
+  for (int iteration = 0; iteration <= options.trim_iterations; ++iteration) {
+    mean.setZero();
+    int n = 0;
+    for (std::size_t i = 0; i < chroma.size(); ++i) {
+      if (keep[i]) mean += chroma[i], ++n;
+    }
+    if (n < options.min_pixels) return std::nullopt;
+    mean /= n;
+    cov.setZero();
+    for (std::size_t i = 0; i < chroma.size(); ++i) {
+      if (!keep[i]) continue;
+      const Eigen::Vector2d d = chroma[i] - mean;
+      cov += d * d.transpose();
+    }
+    cov /= n;
+    cov(0, 0) = std::max(cov(0, 0), options.variance_floor);
+    cov(1, 1) = std::max(cov(1, 1), options.variance_floor);
+    if (iteration == options.trim_iterations) break;
+    const Eigen::Matrix2d info = cov.inverse();
+    const double t2 = options.trim_distance * options.trim_distance;
+    for (std::size_t i = 0; i < chroma.size(); ++i) {
+      const Eigen::Vector2d d = chroma[i] - mean;
+      keep[i] = d.dot(info * d) <= t2;
+    }
+  }
+  SkinModel model(mean, cov, options);
+  const float total = static_cast<float>(chroma.size());
+  for (auto& h : histogram) h /= total;
+  model.face_histogram_ = std::move(histogram);
+  return model;
+}
+
+cv::Rect SkinModel::Classify(const cv::Mat& bgr, const cv::Rect& roi, cv::Mat* scores) const {
+  POINTING_CHECK(bgr.type() == CV_8UC3, "SkinModel::Classify needs a CV_8UC3 BGR image");
+  const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  scores->create(std::max(0, r.height), std::max(0, r.width), CV_8UC1);
+  for (int row = 0; row < r.height; ++row) {
+    const auto* p = bgr.ptr<cv::Vec3b>(r.y + row) + r.x;
+    auto* out = scores->ptr<std::uint8_t>(row);
+    for (int c = 0; c < r.width; ++c) out[c] = Score(p[c][0], p[c][1], p[c][2]);
+  }
+  return r;
+}
+
+ChromaHistogram SkinModel::Histogram(const cv::Mat& bgr, const cv::Rect& roi) const {
+  // 7 x 7 bins of one standard deviation (of the inflated model) around the skin mean, plus one
+  // bin for every other colour, so that both the skin tones and the share of non-skin show.
+  ChromaHistogram h{};
+  const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  const double sd_cr = std::sqrt(options_.covariance_inflation * covariance_(0, 0));
+  const double sd_cb = std::sqrt(options_.covariance_inflation * covariance_(1, 1));
+  float n = 0.f;
+  for (int row = r.y; row < r.br().y; ++row) {
+    const auto* p = bgr.ptr<cv::Vec3b>(row);
+    for (int c = r.x; c < r.br().x; ++c) {
+      const int b = p[c][0], g = p[c][1], red = p[c][2];
+      const int y = (77 * red + 150 * g + 29 * b) >> 8;
+      int bin = 49;
+      if (y >= options_.min_luma && y <= options_.max_luma) {
+        int cb = 0;
+        const int cr = Chroma(b, red, y, &cb);
+        const int i = static_cast<int>(std::floor((cr - mean_.x()) / sd_cr + 3.5));
+        const int j = static_cast<int>(std::floor((cb - mean_.y()) / sd_cb + 3.5));
+        if (i >= 0 && i < 7 && j >= 0 && j < 7) bin = i * 7 + j;
+      }
+      h[bin] += 1.f;
+      n += 1.f;
+    }
+  }
+  if (n > 0.f) {
+    for (auto& v : h) v /= n;
+  }
+  return h;
+}
+
+}  // namespace pointing::detect

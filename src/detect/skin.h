@@ -1,0 +1,102 @@
+// Skin colour model built from the face region (paper section 3.1): a chroma histogram of the
+// face pixels in the manner of Jones and Rehg [20], whose dominant mode gives a Gaussian in
+// (Cr, Cb); a pixel's similarity is its Mahalanobis distance to it. Classification is a lookup
+// table over (Cr, Cb), so a frame costs one pass over the pixels asked for.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace pointing::detect {
+
+struct SkinModelOptions {
+  /// Central share of the face box used (the box corners hold hair and background).
+  double inner_fraction = 0.6;
+  /// Histogram bins per chroma axis (Jones and Rehg used 32 per RGB channel).
+  int histogram_bins = 32;
+  /// Bins below this share of the histogram peak are dropped before the fit (eyes, brows,
+  /// hair, background in the box).
+  double mode_fraction = 0.05;
+  /// Re-fit with the pixels within this Mahalanobis distance, iterations and distance.
+  int trim_iterations = 2;
+  double trim_distance = 2.5;
+  /// A pixel is skin when its Mahalanobis distance is at most this (sigma units).
+  double max_distance = 3.0;
+  /// Chroma variance floor, (8-bit chroma units)^2: a flat-lit face gives a too-tight model.
+  double variance_floor = 4.0;
+  /// The fitted covariance is multiplied by this: hands are lit and shaded unlike the face.
+  double covariance_inflation = 2.0;
+  /// Pixels darker or brighter than this luma carry no reliable chroma and are non-skin.
+  int min_luma = 35;
+  int max_luma = 250;
+  /// Fewer usable face pixels than this -> no model.
+  int min_pixels = 40;
+};
+
+/// Colour distribution of a window: 7 x 7 chroma bins of one model standard deviation around the
+/// skin mean (index i * 7 + j) and bin 49 for every other colour; normalised to sum 1.
+using ChromaHistogram = std::array<float, 64>;
+/// Bhattacharyya coefficient of two normalised histograms, in [0, 1].
+double Bhattacharyya(const ChromaHistogram& a, const ChromaHistogram& b);
+
+class SkinModel {
+ public:
+  /// Fits the model to the face box of a BGR image. std::nullopt when the box holds too few
+  /// usable pixels (too dark, too small, off the image).
+  static std::optional<SkinModel> FromFace(const cv::Mat& bgr, const cv::Rect& face,
+                                           const SkinModelOptions& options = {});
+  /// A model with a given chroma mean and covariance (8-bit Cr, Cb units).
+  SkinModel(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance,
+            const SkinModelOptions& options = {});
+
+  /// Squared Mahalanobis distance of a BGR colour.
+  double Distance2(int b, int g, int r) const;
+  /// Skin score 0..255 of a BGR colour (255 exp(-d^2/2), 0 beyond max_distance or bad luma).
+  std::uint8_t Score(int b, int g, int r) const {
+    const int y = (77 * r + 150 * g + 29 * b) >> 8;
+    if (y < options_.min_luma || y > options_.max_luma) return 0;
+    return lut_[Index(b, r, y)];
+  }
+  bool IsSkin(int b, int g, int r) const { return Score(b, g, r) >= threshold_; }
+  /// The score that max_distance gives: scores >= threshold are skin.
+  std::uint8_t threshold() const { return threshold_; }
+
+  /// Scores of the pixels of `roi` (clipped to the image) of a CV_8UC3 BGR image into a
+  /// CV_8UC1 image of the clipped size (buffer reused when the size matches).
+  cv::Rect Classify(const cv::Mat& bgr, const cv::Rect& roi, cv::Mat* scores) const;
+
+  /// Colour distribution of all pixels of `roi` (see ChromaHistogram).
+  ChromaHistogram Histogram(const cv::Mat& bgr, const cv::Rect& roi) const;
+
+  const Eigen::Vector2d& mean() const { return mean_; }
+  const Eigen::Matrix2d& covariance() const { return covariance_; }
+  /// The face histogram the model was fitted to (empty for a model built from mean/covariance).
+  const std::vector<float>& face_histogram() const { return face_histogram_; }
+
+ private:
+  static int Chroma(int b, int r, int y, int* cb) {
+    const int cr = std::clamp(((r - y) * 183 >> 8) + 128, 0, 255);  // 0.713 (R - Y) + 128
+    *cb = std::clamp(((b - y) * 144 >> 8) + 128, 0, 255);           // 0.564 (B - Y) + 128
+    return cr;
+  }
+  static int Index(int b, int r, int y) {
+    int cb = 0;
+    const int cr = Chroma(b, r, y, &cb);
+    return (cr << 8) | cb;
+  }
+  void BuildTable();
+
+  SkinModelOptions options_;
+  Eigen::Vector2d mean_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance_ = Eigen::Matrix2d::Identity();
+  Eigen::Matrix2d information_ = Eigen::Matrix2d::Identity();  ///< inverse inflated covariance
+  std::vector<std::uint8_t> lut_;                              ///< 256 x 256 over (Cr, Cb)
+  std::uint8_t threshold_ = 1;
+  std::vector<float> face_histogram_;
+};
+
+}  // namespace pointing::detect

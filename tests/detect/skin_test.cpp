@@ -1,0 +1,96 @@
+#include "detect/skin.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <opencv2/imgproc.hpp>
+
+namespace pointing::detect {
+namespace {
+
+const cv::Scalar kSkin(120, 150, 205);  // BGR
+
+// A face-like box: skin with noise, hair on top, two dark eyes, blue background in the corners.
+cv::Mat FaceImage(cv::Rect* face) {
+  cv::Mat image(200, 200, CV_8UC3, cv::Scalar(200, 110, 40));
+  *face = cv::Rect(50, 40, 100, 120);
+  cv::Mat skin(face->size(), CV_8UC3, kSkin);
+  cv::Mat noise(face->size(), CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 6);
+  skin += noise;
+  skin.copyTo(image(*face));
+  cv::rectangle(image, cv::Rect(50, 40, 100, 25), cv::Scalar(30, 30, 40), cv::FILLED);  // hair
+  cv::ellipse(image, cv::Point(80, 90), cv::Size(9, 5), 0, 0, 360, cv::Scalar(40, 40, 50),
+              cv::FILLED);
+  cv::ellipse(image, cv::Point(120, 90), cv::Size(9, 5), 0, 0, 360, cv::Scalar(40, 40, 50),
+              cv::FILLED);
+  return image;
+}
+
+TEST(SkinModel, MeanIsTheSkinChroma) {
+  cv::Rect face;
+  const cv::Mat image = FaceImage(&face);
+  const auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(model.has_value());
+  // Independent reference: OpenCV's own BGR -> YCrCb conversion of the skin colour.
+  cv::Mat bgr(1, 1, CV_8UC3, kSkin), ycrcb;
+  cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);
+  const cv::Vec3b ref = ycrcb.at<cv::Vec3b>(0, 0);
+  EXPECT_NEAR(model->mean().x(), ref[1], 2.0);
+  EXPECT_NEAR(model->mean().y(), ref[2], 2.0);
+  EXPECT_GT(model->covariance().determinant(), 0.0);
+}
+
+TEST(SkinModel, ClassifiesSkinUnderShadingAndRejectsOtherColours) {
+  cv::Rect face;
+  const auto model = SkinModel::FromFace(FaceImage(&face), face);
+  ASSERT_TRUE(model.has_value());
+  EXPECT_TRUE(model->IsSkin(120, 150, 205));
+  EXPECT_TRUE(model->IsSkin(96, 120, 164));    // the same skin 20 % darker
+  EXPECT_TRUE(model->IsSkin(130, 162, 220));   // lit 8 % brighter
+  EXPECT_FALSE(model->IsSkin(200, 110, 40));   // blue shirt
+  EXPECT_FALSE(model->IsSkin(60, 160, 60));    // green
+  EXPECT_FALSE(model->IsSkin(128, 128, 128));  // grey wall
+  EXPECT_FALSE(model->IsSkin(10, 12, 20));     // too dark for chroma
+}
+
+TEST(SkinModel, ClassifyMatchesPerPixelScore) {
+  cv::Rect face;
+  const cv::Mat image = FaceImage(&face);
+  const auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(model.has_value());
+  cv::Mat scores;
+  const cv::Rect r = model->Classify(image, cv::Rect(-10, 30, 150, 300), &scores);
+  EXPECT_EQ(r, cv::Rect(0, 30, 140, 170));
+  for (int y = 0; y < r.height; y += 7) {
+    for (int x = 0; x < r.width; x += 5) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(r.y + y, r.x + x);
+      EXPECT_EQ(scores.at<std::uint8_t>(y, x), model->Score(p[0], p[1], p[2]));
+    }
+  }
+}
+
+TEST(SkinModel, TooFewPixelsGiveNoModel) {
+  cv::Mat dark(100, 100, CV_8UC3, cv::Scalar(5, 5, 5));
+  EXPECT_FALSE(SkinModel::FromFace(dark, cv::Rect(10, 10, 50, 50)).has_value());
+  EXPECT_FALSE(SkinModel::FromFace(dark, cv::Rect(500, 500, 50, 50)).has_value());
+}
+
+TEST(SkinModel, HistogramIsADistribution) {
+  cv::Rect face;
+  const cv::Mat image = FaceImage(&face);
+  const auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(model.has_value());
+  const ChromaHistogram skin = model->Histogram(image, cv::Rect(70, 100, 60, 50));
+  const ChromaHistogram shirt = model->Histogram(image, cv::Rect(0, 0, 40, 40));
+  float sum = 0.f;
+  for (float v : skin) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-5);
+  EXPECT_NEAR(Bhattacharyya(skin, skin), 1.0, 1e-6);
+  EXPECT_NEAR(shirt[49], 1.0, 1e-6);  // all non-skin
+  EXPECT_LT(Bhattacharyya(skin, shirt), 0.05);
+}
+
+}  // namespace
+}  // namespace pointing::detect
