@@ -14,6 +14,7 @@ option(POINTING_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(POINTING_BUILD_TESTS "Build the unit tests" ON)
 option(POINTING_BUILD_BENCH "Build the benchmarks" ON)
 option(POINTING_WERROR "Treat warnings as errors" OFF)
+option(POINTING_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(POINTING_WERROR)
@@ -47,6 +48,10 @@ foreach(module common dataset capture detect track hmm direction pipeline sim)
 endforeach()
 if(EXISTS ${PROJECT_SOURCE_DIR}/training/CMakeLists.txt)
   add_subdirectory(training)
+endif()
+
+if(POINTING_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(POINTING_BUILD_TESTS)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <opencv2/core/persistence.hpp>
+#include <stdexcept>
 
 #include "common/check.h"
 
@@ -19,12 +20,27 @@ cv::FileStorage OpenForRead(const std::filesystem::path& yml) {
     return fs;
   } catch (const cv::Exception& e) {
     throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML: " + e.msg);
+  } catch (const std::length_error&) {
+    // OpenCV 4.6's YAML parser throws this on an empty key (": d"), found by fuzzing.
+    throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML (malformed key)");
   }
 }
 
 cv::Mat ReadMat(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
   const cv::FileNode node = fs[key];
   if (node.empty() || node.isNone()) throw FileError(file, "key '" + key + "'", "missing");
+  // Check the declared shape before OpenCV allocates it: an absurd rows/cols must not allocate.
+  if (!node.isMap()) throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
+  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+  if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(rows) > 16 ||
+      static_cast<int>(cols) < 1 || static_cast<int>(cols) > 16) {
+    throw FileError(file, "key '" + key + "'",
+                    "expected an opencv-matrix with 1..16 rows and cols");
+  }
+  if (!data.isSeq() ||
+      data.size() != static_cast<std::size_t>(static_cast<int>(rows) * static_cast<int>(cols))) {
+    throw FileError(file, "key '" + key + "'", "data does not hold rows x cols numbers");
+  }
   cv::Mat m;
   try {
     node >> m;
@@ -77,7 +93,8 @@ void CheckIntrinsics(const cv::Matx33d& K, const std::string& file, const std::s
 
 }  // namespace
 
-StereoCalibration LoadCalibration(const std::filesystem::path& yml) {
+namespace {
+StereoCalibration LoadCalibrationUnchecked(const std::filesystem::path& yml) {
   const std::string file = yml.string();
   cv::FileStorage fs = OpenForRead(yml);
   StereoCalibration c;
@@ -110,6 +127,16 @@ StereoCalibration LoadCalibration(const std::filesystem::path& yml) {
     throw FileError(file, "key 'rectified'", "rectified: 1 requires D1 = D2 = 0 and R = I");
   }
   return c;
+}
+}  // namespace
+
+StereoCalibration LoadCalibration(const std::filesystem::path& yml) {
+  try {
+    return LoadCalibrationUnchecked(yml);
+  } catch (const cv::Exception& e) {
+    // OpenCV asserts on some malformed structures (a key that is not a map, ...).
+    throw FileError(yml.string(), "", "malformed OpenCV FileStorage YAML: " + e.err);
+  }
 }
 
 void SaveCalibration(const std::filesystem::path& yml, const StereoCalibration& c) {

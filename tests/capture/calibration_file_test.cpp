@@ -137,5 +137,33 @@ TEST(CalibrationFile, MissingOrGarbageFileIsNamed) {
   ExpectFileError([&] { LoadCalibration(f); }, "garbage.yml", "");
 }
 
+// Found by fuzz/calibration_fuzzer.cpp: a document whose root is not a mapping made OpenCV assert.
+TEST(CalibrationFile, RootThatIsNotAMappingIsAFileError) {
+  const fs::path f = TempFile("notmap.yml");
+  std::ofstream(f) << "%YAML:1.0\n--%YAM-L:1.";
+  ExpectFileError([&] { LoadCalibration(f); }, "notmap.yml", "");
+  std::ofstream(f) << "%YAML:1.0\n---\n- 1\n- 2\n";
+  ExpectFileError([&] { LoadCalibration(f); }, "notmap.yml", "");
+}
+
+// Found by fuzzing: an empty key inside a matrix made OpenCV's parser throw std::length_error.
+TEST(CalibrationFile, EmptyKeyIsAFileError) {
+  const fs::path f = TempFile("emptykey.yml");
+  std::ofstream(f)
+      << "%YAML:1.0\n---\nimage_width: 640\nK1: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+         "   dt: d\n   : d\n   data: [ 1., 0., 0. ]\n";
+  ExpectFileError([&] { LoadCalibration(f); }, "emptykey.yml", "");
+}
+
+// Found by fuzzing: rows: 3000000 made OpenCV try to allocate 48 GB.
+TEST(CalibrationFile, AbsurdMatrixSizeIsRejectedBeforeAllocation) {
+  const fs::path f = TempFile("huge.yml");
+  WriteWithKey(f, "K1",
+               "K1: !!opencv-matrix\n   rows: 3000000000\n   cols: 3\n   dt: d\n   data: [ 1. ]");
+  ExpectFileError([&] { LoadCalibration(f); }, "huge.yml", "'K1'");
+  WriteWithKey(f, "K1", "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1. ]");
+  ExpectFileError([&] { LoadCalibration(f); }, "huge.yml", "'K1'");
+}
+
 }  // namespace
 }  // namespace pointing::capture
