@@ -1,0 +1,111 @@
+#include "hmm/cascade.h"
+
+#include <cmath>
+
+#include "common/check.h"
+
+namespace pointing::hmm {
+namespace {
+
+std::optional<Ray> RayThrough(const Eigen::Vector3d& origin, const Eigen::Vector3d& through) {
+  const Eigen::Vector3d d = through - origin;
+  if (!d.allFinite() || d.norm() < 1e-6) return std::nullopt;
+  return Ray{origin, d.normalized()};
+}
+
+std::shared_ptr<const HemisphereModel> RequireModel(std::shared_ptr<const HemisphereModel> m) {
+  POINTING_CHECK(m != nullptr, "Cascade needs a stage-1 model");
+  return m;
+}
+
+}  // namespace
+
+Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
+                 std::shared_ptr<const SpottingModel> stage2, const CascadeOptions& options,
+                 const SpottingOptions& window)
+    : stage1_(RequireModel(std::move(stage1))),
+      stage2_(std::move(stage2)),
+      options_(options),
+      body_(options.body),
+      filter_(stage1_.get()),
+      window_(stage2_ ? stage2_->options().model_fps : window.model_fps,
+              stage2_ ? stage2_->options().window_frames() : window.window_frames()),
+      window_options_(stage2_ ? stage2_->options() : window) {
+  window_options_.Validate();
+  POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");
+}
+
+void Cascade::Reset() {
+  body_.Reset();
+  filter_.Reset();
+  window_.Reset();
+  last_ = CascadeOutput{};
+  last_hand_time_s_.reset();
+}
+
+CascadeOutput Cascade::Process(const BodyFrame& frame) {
+  const std::optional<BodyEstimate> body = body_.Update(frame);
+  if (!body || !body->hand_observed || !frame.head_camera || !frame.head_camera->allFinite() ||
+      !std::isfinite(frame.time_s)) {
+    CascadeOutput out;
+    out.time_s = frame.time_s;
+    out.carried = true;
+    out.body = body ? body : last_.body;
+    out.pointing_hand = last_.pointing_hand;
+    out.state = last_.state;
+    out.mapped_hand_camera = last_.mapped_hand_camera;
+    out.mapped_hand_posterior_camera = last_.mapped_hand_posterior_camera;
+    out.ray_camera = last_.ray_camera;
+    out.ray_posterior_camera = last_.ray_posterior_camera;
+    out.phase = last_.phase;
+    out.log_likelihoods = last_.log_likelihoods;
+    if (last_hand_time_s_ && std::isfinite(frame.time_s) &&
+        frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
+      filter_.Reset();
+      window_.Reset();
+    }
+    return out;
+  }
+  if (last_hand_time_s_ && frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
+    filter_.Reset();
+    window_.Reset();
+  }
+  last_hand_time_s_ = frame.time_s;
+
+  const Eigen::Vector3d& head = *frame.head_camera;
+  const double radius = body->arm_length_m;
+  const Eigen::Matrix3d& r = body->camera_R_arm;
+  const Eigen::Vector3d observation_arm =
+      r.transpose() * (body->hand_camera - body->shoulder_camera) / radius;
+  const HemisphereFilter::Step step = filter_.Update(observation_arm);
+
+  CascadeOutput out;
+  out.time_s = frame.time_s;
+  out.body = body;
+  out.pointing_hand = body->pointing_hand;
+  out.state = step.state;
+  out.mapped_hand_camera = body->shoulder_camera + radius * (r * step.direction_arm);
+  out.mapped_hand_posterior_camera =
+      body->shoulder_camera + radius * (r * step.posterior_direction_arm);
+  out.ray_camera = RayThrough(head, *out.mapped_hand_camera);
+  out.ray_posterior_camera = RayThrough(head, *out.mapped_hand_posterior_camera);
+
+  const Eigen::Vector3d feature_arm =
+      radius * (window_options_.input == SpottingInput::kPosterior ? step.posterior_direction_arm
+                                                                   : step.direction_arm);
+  window_.Push(frame.time_s, feature_arm);
+  out.window = window_.Window();
+  out.phase = last_.phase;
+  out.log_likelihoods = last_.log_likelihoods;
+  if (out.window && stage2_) {
+    out.log_likelihoods = stage2_->LogLikelihoods(*out.window);
+    out.phase = SpottingModel::Classify(*out.log_likelihoods);
+  } else if (!out.window) {
+    out.phase = Phase::kNonGesture;
+    out.log_likelihoods.reset();
+  }
+  last_ = out;
+  return out;
+}
+
+}  // namespace pointing::hmm

@@ -1,0 +1,74 @@
+// The cascade of the paper (sections 4-5): body estimate -> stage-1 hemisphere HMM (mapped hand,
+// ray) -> stage-2 spotting HMMs (phase), one tracked frame at a time.
+//
+// Per-frame outcomes are return values: a frame without a head or without the pointing hand is
+// "carried" (the previous state, ray and phase are repeated, flagged `carried`) and never enters
+// the filters, so NaN or missing parts cannot reach the state.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "hmm/body.h"
+#include "hmm/hemisphere.h"
+#include "hmm/spotting.h"
+
+namespace pointing::hmm {
+
+/// A ray in the camera frame; `direction_camera` has unit length.
+struct Ray {
+  Eigen::Vector3d origin_camera = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction_camera = Eigen::Vector3d::UnitZ();
+};
+
+struct CascadeOptions {
+  BodyOptions body;
+  /// After this long without the pointing hand, stage 1 and the window start afresh, seconds.
+  double reset_after_s = 1.0;
+};
+
+struct CascadeOutput {
+  double time_s = 0.0;
+  /// True when this frame had no head or no pointing hand and repeats the previous outputs.
+  bool carried = false;
+  std::optional<BodyEstimate> body;  ///< the latest body estimate (nullopt before the first head)
+  Hand pointing_hand = Hand::kNone;
+  int state = -1;                                     ///< q_t, -1 before the first usable frame
+  std::optional<Eigen::Vector3d> mapped_hand_camera;  ///< mu(q_t) (`hmm`)
+  std::optional<Eigen::Vector3d> mapped_hand_posterior_camera;  ///< `hmm_posterior`
+  std::optional<Ray> ray_camera;                                ///< head through mu(q_t)
+  std::optional<Ray> ray_posterior_camera;                      ///< head through the posterior hand
+  Phase phase = Phase::kNonGesture;  ///< eq. 6; non_gesture until a window is full
+  /// log p(O | lambda_C) of the current window (index = Phase), nullopt until a window is full.
+  std::optional<std::array<double, kPhaseCount>> log_likelihoods;
+  /// The 6 x window_frames features scored on this frame (training reads them).
+  std::optional<Sequence> window;
+};
+
+class Cascade {
+ public:
+  /// `stage2` may be null (stage 1 only: no phase, but windows are still built for training);
+  /// the window (rate, length, input) is then `window`, else stage 2's own options.
+  /// @throws std::invalid_argument if `stage1` is null.
+  Cascade(std::shared_ptr<const HemisphereModel> stage1,
+          std::shared_ptr<const SpottingModel> stage2, const CascadeOptions& options = {},
+          const SpottingOptions& window = {});
+  void Reset();
+  CascadeOutput Process(const BodyFrame& frame);
+  const CascadeOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const HemisphereModel> stage1_;
+  std::shared_ptr<const SpottingModel> stage2_;
+  CascadeOptions options_;
+  BodyEstimator body_;
+  HemisphereFilter filter_;
+  FeatureWindow window_;
+  SpottingOptions window_options_;
+  CascadeOutput last_;
+  std::optional<double> last_hand_time_s_;
+};
+
+}  // namespace pointing::hmm

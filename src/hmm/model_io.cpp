@@ -1,0 +1,403 @@
+#include "hmm/model_io.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "common/atomic_file.h"
+#include "common/check.h"
+
+namespace pointing::hmm {
+namespace {
+
+// ---------------------------------------------------------------- writing
+
+void EmitVector(YAML::Emitter& e, const Eigen::VectorXd& v) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) e << v(i);
+  e << YAML::EndSeq;
+}
+
+void EmitMatrix(YAML::Emitter& e, const Eigen::MatrixXd& m) {
+  e << YAML::BeginSeq;
+  for (Eigen::Index r = 0; r < m.rows(); ++r) EmitVector(e, m.row(r).transpose());
+  e << YAML::EndSeq;
+}
+
+void EmitMixture(YAML::Emitter& e, const GaussianMixture& g) {
+  e << YAML::BeginMap;
+  e << YAML::Key << "weights" << YAML::Value;
+  EmitVector(e, g.weights());
+  e << YAML::Key << "means" << YAML::Value << YAML::BeginSeq;
+  for (const auto& m : g.means()) EmitVector(e, m);
+  e << YAML::EndSeq;
+  e << YAML::Key << "covariances" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : g.covariances()) {
+    if (g.covariance_type() == CovarianceType::kDiagonal) {
+      EmitVector(e, c.diagonal());
+    } else {
+      EmitMatrix(e, c);
+    }
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+}
+
+const char* TypeName(CovarianceType t) {
+  return t == CovarianceType::kDiagonal ? "diagonal" : "full";
+}
+
+void EmitHmmBody(YAML::Emitter& e, const Hmm& m) {
+  const CovarianceType type = m.emissions()[0].covariance_type();
+  e << YAML::Key << "states" << YAML::Value << m.states();
+  e << YAML::Key << "dim" << YAML::Value << m.dim();
+  e << YAML::Key << "components" << YAML::Value << m.emissions()[0].components();
+  e << YAML::Key << "covariance_type" << YAML::Value << TypeName(type);
+  e << YAML::Key << "initial" << YAML::Value;
+  EmitVector(e, m.initial());
+  e << YAML::Key << "transition" << YAML::Value;
+  EmitMatrix(e, m.transition());
+  e << YAML::Key << "emissions" << YAML::Value << YAML::BeginSeq;
+  for (const auto& g : m.emissions()) EmitMixture(e, g);
+  e << YAML::EndSeq;
+}
+
+void WriteEmitter(const std::filesystem::path& path, const YAML::Emitter& e) {
+  if (!e.good()) throw FileError(path.string(), "", "YAML emitter failed: " + e.GetLastError());
+  WriteFileAtomically(path, std::string(e.c_str()) + "\n");
+}
+
+YAML::Emitter& Begin(YAML::Emitter& e, const char* kind) {
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "format_version" << YAML::Value << kModelFormatVersion;
+  e << YAML::Key << "kind" << YAML::Value << kind;
+  return e;
+}
+
+// ---------------------------------------------------------------- reading
+
+class Reader {
+ public:
+  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw FileError(file_.string(), key, what);
+  }
+
+  YAML::Node Root() const {
+    const std::string text = ReadTextFile(file_);
+    try {
+      YAML::Node n = YAML::Load(text);
+      if (!n.IsMap()) Fail("", "expected a YAML map at the top level");
+      return n;
+    } catch (const YAML::Exception& ex) {
+      std::ostringstream os;
+      os << "line " << ex.mark.line + 1 << ", column " << ex.mark.column + 1;
+      Fail(os.str(), std::string("invalid YAML: ") + ex.msg);
+    }
+  }
+
+  YAML::Node Get(const YAML::Node& map, const std::string& key, const std::string& path) const {
+    if (!map.IsMap()) Fail(path, "expected a map");
+    YAML::Node n = map[key];
+    if (!n) Fail(Join(path, key), "missing key");
+    return n;
+  }
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string Index(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  double Double(const YAML::Node& n, const std::string& path) const {
+    try {
+      const double v = n.as<double>();
+      if (!std::isfinite(v)) Fail(path, "expected a finite number");
+      return v;
+    } catch (const YAML::Exception&) {
+      Fail(path, "expected a number");
+    }
+  }
+  int Int(const YAML::Node& n, const std::string& path) const {
+    try {
+      return n.as<int>();
+    } catch (const YAML::Exception&) {
+      Fail(path, "expected an integer");
+    }
+  }
+  std::string String(const YAML::Node& n, const std::string& path) const {
+    try {
+      return n.as<std::string>();
+    } catch (const YAML::Exception&) {
+      Fail(path, "expected a string");
+    }
+  }
+  Eigen::VectorXd Vector(const YAML::Node& n, const std::string& path, int size) const {
+    if (!n.IsSequence()) Fail(path, "expected a list of " + std::to_string(size) + " numbers");
+    if (static_cast<int>(n.size()) != size)
+      Fail(path,
+           "expected " + std::to_string(size) + " numbers, found " + std::to_string(n.size()));
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) v(i) = Double(n[i], Index(path, i));
+    return v;
+  }
+  Eigen::MatrixXd Matrix(const YAML::Node& n, const std::string& path, int rows, int cols) const {
+    if (!n.IsSequence() || static_cast<int>(n.size()) != rows)
+      Fail(path,
+           "expected " + std::to_string(rows) + " rows of " + std::to_string(cols) + " numbers");
+    Eigen::MatrixXd m(rows, cols);
+    for (int r = 0; r < rows; ++r) m.row(r) = Vector(n[r], Index(path, r), cols).transpose();
+    return m;
+  }
+
+  void Version(const YAML::Node& root, const std::string& kind) const {
+    const int v = Int(Get(root, "format_version", ""), "format_version");
+    if (v != kModelFormatVersion)
+      Fail("format_version", "unsupported version " + std::to_string(v) + ", expected " +
+                                 std::to_string(kModelFormatVersion));
+    const std::string k = String(Get(root, "kind", ""), "kind");
+    if (k != kind) Fail("kind", "expected '" + kind + "', found '" + k + "'");
+  }
+
+  void Distribution(const Eigen::VectorXd& p, const std::string& path) const {
+    if ((p.array() < 0).any()) Fail(path, "probabilities must be >= 0");
+    if (std::abs(p.sum() - 1.0) > 1e-6)
+      Fail(path, "probabilities must sum to 1 (sum is " + std::to_string(p.sum()) + ")");
+  }
+
+  GaussianMixture Mixture(const YAML::Node& n, const std::string& path, int components, int dim,
+                          CovarianceType type) const {
+    const Eigen::VectorXd w = Vector(Get(n, "weights", path), Join(path, "weights"), components);
+    Distribution(w, Join(path, "weights"));
+    const YAML::Node means = Get(n, "means", path);
+    const YAML::Node covs = Get(n, "covariances", path);
+    const std::string mp = Join(path, "means"), cp = Join(path, "covariances");
+    if (!means.IsSequence() || static_cast<int>(means.size()) != components)
+      Fail(mp, "expected " + std::to_string(components) + " means");
+    if (!covs.IsSequence() || static_cast<int>(covs.size()) != components)
+      Fail(cp, "expected " + std::to_string(components) + " covariances");
+    std::vector<Eigen::VectorXd> mu;
+    std::vector<Eigen::MatrixXd> sigma;
+    for (int c = 0; c < components; ++c) {
+      mu.push_back(Vector(means[c], Index(mp, c), dim));
+      Eigen::MatrixXd s;
+      if (type == CovarianceType::kDiagonal) {
+        s = Vector(covs[c], Index(cp, c), dim).asDiagonal();
+      } else {
+        s = Matrix(covs[c], Index(cp, c), dim, dim);
+        if ((s - s.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + s.cwiseAbs().maxCoeff()))
+          Fail(Index(cp, c), "covariance is not symmetric");
+      }
+      Eigen::LLT<Eigen::MatrixXd> llt(s);
+      if (llt.info() != Eigen::Success ||
+          (llt.matrixL().toDenseMatrix().diagonal().array() <= 0).any())
+        Fail(Index(cp, c), "covariance is not positive definite");
+      sigma.push_back(s);
+    }
+    try {
+      return GaussianMixture(w, mu, sigma, type);
+    } catch (const std::invalid_argument& ex) {
+      Fail(path, ex.what());
+    }
+  }
+
+  CovarianceType Type(const YAML::Node& n, const std::string& path) const {
+    const std::string t = String(n, path);
+    if (t == "full") return CovarianceType::kFull;
+    if (t == "diagonal") return CovarianceType::kDiagonal;
+    Fail(path, "expected 'full' or 'diagonal', found '" + t + "'");
+  }
+
+  Hmm HmmBody(const YAML::Node& n, const std::string& path, int expected_dim = -1) const {
+    const int states = Int(Get(n, "states", path), Join(path, "states"));
+    const int dim = Int(Get(n, "dim", path), Join(path, "dim"));
+    const int comps = Int(Get(n, "components", path), Join(path, "components"));
+    if (states < 1) Fail(Join(path, "states"), "expected >= 1");
+    if (dim < 1 || dim > kMaxDim) Fail(Join(path, "dim"), "expected 1.." + std::to_string(kMaxDim));
+    if (expected_dim > 0 && dim != expected_dim)
+      Fail(Join(path, "dim"), "expected " + std::to_string(expected_dim));
+    if (comps < 1) Fail(Join(path, "components"), "expected >= 1");
+    const CovarianceType type =
+        Type(Get(n, "covariance_type", path), Join(path, "covariance_type"));
+    const Eigen::VectorXd pi = Vector(Get(n, "initial", path), Join(path, "initial"), states);
+    Distribution(pi, Join(path, "initial"));
+    const Eigen::MatrixXd a =
+        Matrix(Get(n, "transition", path), Join(path, "transition"), states, states);
+    for (int i = 0; i < states; ++i)
+      Distribution(a.row(i).transpose(), Index(Join(path, "transition"), i));
+    const YAML::Node em = Get(n, "emissions", path);
+    const std::string ep = Join(path, "emissions");
+    if (!em.IsSequence() || static_cast<int>(em.size()) != states)
+      Fail(ep, "expected " + std::to_string(states) + " emission mixtures");
+    std::vector<GaussianMixture> mixtures;
+    for (int j = 0; j < states; ++j)
+      mixtures.push_back(Mixture(em[j], Index(ep, j), comps, dim, type));
+    return Hmm(pi, a, mixtures);
+  }
+
+ private:
+  std::filesystem::path file_;
+};
+
+const char* InputName(SpottingInput i) {
+  return i == SpottingInput::kPosterior ? "posterior" : "state_mean";
+}
+
+}  // namespace
+
+void SaveHmm(const std::filesystem::path& path, const Hmm& model) {
+  POINTING_CHECK(model.states() > 0, "cannot save an empty HMM");
+  YAML::Emitter e;
+  Begin(e, "hmm");
+  EmitHmmBody(e, model);
+  e << YAML::EndMap;
+  WriteEmitter(path, e);
+}
+
+Hmm LoadHmm(const std::filesystem::path& path) {
+  Reader r(path);
+  const YAML::Node root = r.Root();
+  r.Version(root, "hmm");
+  return r.HmmBody(root, "");
+}
+
+void SaveHemisphereModel(const std::filesystem::path& path, const HemisphereModel& model) {
+  POINTING_CHECK(model.hmm().states() == model.grid().size(),
+                 "cannot save an empty hemisphere model");
+  const HemisphereOptions& o = model.options();
+  YAML::Emitter e;
+  Begin(e, "hemisphere_hmm");
+  e << YAML::Key << "observation" << YAML::Value
+    << "(hand - shoulder) / arm_length in the arm frame (outward, up, forward)";
+  e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "transition_sigma_deg" << YAML::Value << o.transition_sigma_deg;
+  e << YAML::Key << "transition_cutoff_deg" << YAML::Value << o.transition_cutoff_deg;
+  e << YAML::Key << "components" << YAML::Value << o.components;
+  e << YAML::Key << "covariance_floor" << YAML::Value << o.covariance_floor;
+  e << YAML::Key << "min_samples_per_state" << YAML::Value << o.min_samples_per_state;
+  e << YAML::Key << "prior_sigma" << YAML::Value << o.prior_sigma;
+  e << YAML::Key << "small_gesture_radius" << YAML::Value << o.small_gesture_radius;
+  e << YAML::EndMap;
+  e << YAML::Key << "states" << YAML::Value << YAML::BeginSeq;
+  for (int j = 0; j < model.grid().size(); ++j) {
+    const HemisphereState& s = model.grid().state(j);
+    const GaussianMixture& g = model.hmm().emissions()[j];
+    e << YAML::BeginMap;
+    e << YAML::Key << "azimuth_deg" << YAML::Value << s.azimuth_deg;
+    e << YAML::Key << "elevation_deg" << YAML::Value << s.elevation_deg;
+    e << YAML::Key << "direction" << YAML::Value;
+    EmitVector(e, s.direction_arm);
+    e << YAML::Key << "emission" << YAML::Value;
+    EmitMixture(e, g);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  WriteEmitter(path, e);
+}
+
+HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
+  Reader r(path);
+  const YAML::Node root = r.Root();
+  r.Version(root, "hemisphere_hmm");
+  const YAML::Node on = r.Get(root, "options", "");
+  HemisphereOptions o;
+  o.transition_sigma_deg =
+      r.Double(r.Get(on, "transition_sigma_deg", "options"), "options.transition_sigma_deg");
+  o.transition_cutoff_deg =
+      r.Double(r.Get(on, "transition_cutoff_deg", "options"), "options.transition_cutoff_deg");
+  o.components = r.Int(r.Get(on, "components", "options"), "options.components");
+  o.covariance_floor =
+      r.Double(r.Get(on, "covariance_floor", "options"), "options.covariance_floor");
+  o.min_samples_per_state =
+      r.Int(r.Get(on, "min_samples_per_state", "options"), "options.min_samples_per_state");
+  o.prior_sigma = r.Double(r.Get(on, "prior_sigma", "options"), "options.prior_sigma");
+  o.small_gesture_radius =
+      r.Double(r.Get(on, "small_gesture_radius", "options"), "options.small_gesture_radius");
+  if (!(o.transition_sigma_deg > 0)) r.Fail("options.transition_sigma_deg", "expected > 0");
+  if (!(o.transition_cutoff_deg >= 0)) r.Fail("options.transition_cutoff_deg", "expected >= 0");
+  if (o.components < 1) r.Fail("options.components", "expected >= 1");
+  const HemisphereGrid grid;
+  const YAML::Node states = r.Get(root, "states", "");
+  if (!states.IsSequence() || static_cast<int>(states.size()) != grid.size())
+    r.Fail("states", "expected " + std::to_string(grid.size()) + " states");
+  std::vector<GaussianMixture> emissions;
+  for (int j = 0; j < grid.size(); ++j) {
+    const std::string p = Reader::Index("states", j);
+    const Eigen::VectorXd d =
+        r.Vector(r.Get(states[j], "direction", p), Reader::Join(p, "direction"), 3);
+    if ((d - grid.state(j).direction_arm).norm() > 1e-6)
+      r.Fail(Reader::Join(p, "direction"),
+             "does not match the 101-state grid (state order changed?)");
+    emissions.push_back(r.Mixture(r.Get(states[j], "emission", p), Reader::Join(p, "emission"),
+                                  o.components, 3, CovarianceType::kFull));
+  }
+  return HemisphereModel(o, std::move(emissions));
+}
+
+void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& model) {
+  const SpottingOptions& o = model.options();
+  YAML::Emitter e;
+  Begin(e, "spotting_hmms");
+  e << YAML::Key << "features" << YAML::Value << YAML::Flow << YAML::BeginSeq << "p_outward_m"
+    << "p_up_m"
+    << "p_forward_m"
+    << "v_outward_mps"
+    << "v_up_mps"
+    << "v_forward_mps" << YAML::EndSeq;
+  e << YAML::Key << "input" << YAML::Value << InputName(o.input);
+  e << YAML::Key << "model_fps" << YAML::Value << o.model_fps;
+  e << YAML::Key << "window_s" << YAML::Value << o.window_s;
+  e << YAML::Key << "window_frames" << YAML::Value << o.window_frames();
+  e << YAML::Key << "covariance_floor" << YAML::Value << o.covariance_floor;
+  e << YAML::Key << "classes" << YAML::Value << YAML::BeginMap;
+  for (int c = 0; c < kPhaseCount; ++c) {
+    e << YAML::Key << std::string(PhaseName(static_cast<Phase>(c))) << YAML::Value
+      << YAML::BeginMap;
+    EmitHmmBody(e, model.models()[c]);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap << YAML::EndMap;
+  WriteEmitter(path, e);
+}
+
+SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
+  Reader r(path);
+  const YAML::Node root = r.Root();
+  r.Version(root, "spotting_hmms");
+  SpottingOptions o;
+  const std::string input = r.String(r.Get(root, "input", ""), "input");
+  if (input == "state_mean") {
+    o.input = SpottingInput::kStateMean;
+  } else if (input == "posterior") {
+    o.input = SpottingInput::kPosterior;
+  } else {
+    r.Fail("input", "expected 'state_mean' or 'posterior', found '" + input + "'");
+  }
+  o.model_fps = r.Double(r.Get(root, "model_fps", ""), "model_fps");
+  o.window_s = r.Double(r.Get(root, "window_s", ""), "window_s");
+  o.covariance_floor = r.Double(r.Get(root, "covariance_floor", ""), "covariance_floor");
+  if (!(o.model_fps > 0)) r.Fail("model_fps", "expected > 0");
+  if (!(o.window_s > 0)) r.Fail("window_s", "expected > 0");
+  if (!(o.covariance_floor > 0)) r.Fail("covariance_floor", "expected > 0");
+  const int frames = r.Int(r.Get(root, "window_frames", ""), "window_frames");
+  if (frames != o.window_frames())
+    r.Fail("window_frames",
+           "expected round(window_s * model_fps) = " + std::to_string(o.window_frames()));
+  const YAML::Node classes = r.Get(root, "classes", "");
+  std::array<Hmm, kPhaseCount> models;
+  for (int c = 0; c < kPhaseCount; ++c) {
+    const std::string name(PhaseName(static_cast<Phase>(c)));
+    models[c] = r.HmmBody(r.Get(classes, name, "classes"), "classes." + name, 6);
+  }
+  o.states = models[0].states();
+  o.components = models[0].emissions()[0].components();
+  o.covariance_type = models[0].emissions()[0].covariance_type();
+  return SpottingModel(o, std::move(models));
+}
+
+}  // namespace pointing::hmm

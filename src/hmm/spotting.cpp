@@ -1,0 +1,145 @@
+#include "hmm/spotting.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "common/check.h"
+
+namespace pointing::hmm {
+
+std::string_view PhaseName(Phase phase) {
+  switch (phase) {
+    case Phase::kNonGesture:
+      return "non_gesture";
+    case Phase::kMoveTo:
+      return "move_to";
+    case Phase::kPointTo:
+      return "point_to";
+  }
+  return "non_gesture";
+}
+
+int SpottingOptions::window_frames() const {
+  return std::max(2, static_cast<int>(std::lround(window_s * model_fps)));
+}
+
+void SpottingOptions::Validate() const {
+  POINTING_CHECK(model_fps > 0 && std::isfinite(model_fps),
+                 "SpottingOptions.model_fps must be > 0");
+  POINTING_CHECK(window_s > 0 && std::isfinite(window_s), "SpottingOptions.window_s must be > 0");
+  POINTING_CHECK(states >= 1, "SpottingOptions.states must be >= 1");
+  POINTING_CHECK(components >= 1, "SpottingOptions.components must be >= 1");
+  POINTING_CHECK(covariance_floor > 0, "SpottingOptions.covariance_floor must be > 0");
+  POINTING_CHECK(self_transition > 0 && self_transition < 1,
+                 "SpottingOptions.self_transition must be in (0, 1)");
+  POINTING_CHECK(max_iterations >= 0, "SpottingOptions.max_iterations must be >= 0");
+}
+
+std::string SpottingTrainingSummary::BriefReport() const {
+  std::ostringstream os;
+  for (int c = 0; c < kPhaseCount; ++c) {
+    const auto& bw = baum_welch[c];
+    os << PhaseName(static_cast<Phase>(c)) << ": " << windows[c] << " windows, " << bw.iterations
+       << " iterations, log-likelihood/frame "
+       << (bw.frames > 0 && !bw.log_likelihood.empty() ? bw.log_likelihood.back() / bw.frames : 0.0)
+       << (bw.converged ? " (converged)" : " (not converged)");
+    if (c + 1 < kPhaseCount) os << "; ";
+  }
+  return os.str();
+}
+
+SpottingModel::SpottingModel(const SpottingOptions& options, std::array<Hmm, kPhaseCount> models)
+    : options_(options), models_(std::move(models)) {
+  options_.Validate();
+  for (const Hmm& m : models_) POINTING_CHECK(m.dim() == 6, "spotting HMMs have 6D emissions");
+}
+
+SpottingModel SpottingModel::Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
+                                   const SpottingOptions& options,
+                                   SpottingTrainingSummary* summary) {
+  options.Validate();
+  SpottingTrainingSummary local;
+  SpottingTrainingSummary& s = summary ? *summary : local;
+  std::array<Hmm, kPhaseCount> models;
+  for (int c = 0; c < kPhaseCount; ++c) {
+    POINTING_CHECK(!windows[c].empty(), "every spotting class needs at least one training window");
+    s.windows[c] = static_cast<int>(windows[c].size());
+    LeftRightInitOptions init;
+    init.states = options.states;
+    init.components = options.components;
+    init.covariance_type = options.covariance_type;
+    init.self_transition = options.self_transition;
+    init.covariance_floor = options.covariance_floor;
+    init.seed = options.seed + 101 * c;
+    models[c] = InitializeLeftRight(windows[c], init);
+    BaumWelchOptions bw;
+    bw.max_iterations = options.max_iterations;
+    bw.tolerance = options.tolerance;
+    bw.covariance_floor = options.covariance_floor;
+    s.baum_welch[c] = BaumWelch(windows[c], bw, &models[c]);
+  }
+  return SpottingModel(options, std::move(models));
+}
+
+std::array<double, kPhaseCount> SpottingModel::LogLikelihoods(const Sequence& window) const {
+  std::array<double, kPhaseCount> out{};
+  for (int c = 0; c < kPhaseCount; ++c) out[c] = models_[c].LogLikelihood(window);
+  return out;
+}
+
+Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelihoods) {
+  int best = 0;
+  for (int c = 1; c < kPhaseCount; ++c)
+    if (log_likelihoods[c] > log_likelihoods[best]) best = c;
+  return static_cast<Phase>(best);
+}
+
+FeatureWindow::FeatureWindow(double model_fps, int window_frames)
+    : model_fps_(model_fps), window_frames_(window_frames) {
+  POINTING_CHECK(model_fps > 0 && window_frames >= 1,
+                 "FeatureWindow needs fps > 0 and frames >= 1");
+}
+
+void FeatureWindow::Reset() { history_.clear(); }
+
+void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm) {
+  if (!std::isfinite(time_s) || !position_arm.allFinite()) return;
+  if (!history_.empty() && time_s <= history_.back().first) return;
+  history_.emplace_back(time_s, position_arm);
+  // Keep what the window needs (window_frames + 1 samples back) plus one bracketing sample.
+  const double span = (window_frames_ + 1) / model_fps_;
+  while (history_.size() > 2 && history_[1].first <= time_s - span) history_.pop_front();
+}
+
+std::optional<Sequence> FeatureWindow::Window() const {
+  if (history_.empty()) return std::nullopt;
+  const int n = window_frames_;
+  const double t_end = history_.back().first;
+  const double dt = 1.0 / model_fps_;
+  const double t_start = t_end - n * dt;
+  constexpr double kSlack = 1e-6;  // seconds: timestamps written with finite precision
+  if (history_.front().first > t_start + kSlack) return std::nullopt;
+  Eigen::Matrix3Xd p(3, n + 1);
+  size_t k = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = t_start + i * dt;
+    while (k + 1 < history_.size() && history_[k + 1].first < t) ++k;
+    if (k + 1 >= history_.size() || t <= history_[k].first) {
+      p.col(i) = history_[k].second;
+    } else {
+      const auto& [t0, p0] = history_[k];
+      const auto& [t1, p1] = history_[k + 1];
+      const double w = (t - t0) / (t1 - t0);
+      p.col(i) = (1.0 - w) * p0 + w * p1;
+    }
+  }
+  Sequence features(6, n);
+  for (int i = 0; i < n; ++i) {
+    features.block<3, 1>(0, i) = p.col(i + 1);
+    features.block<3, 1>(3, i) = (p.col(i + 1) - p.col(i)) * model_fps_;
+  }
+  return features;
+}
+
+}  // namespace pointing::hmm

@@ -1,0 +1,103 @@
+// Stage 2 of the cascade (paper section 5.2): three left-right HMMs (Non_Gesture, Move_To,
+// Point_To), 3 states x 2 Gaussians each, scored on a fixed-length window of stage-1 features.
+//
+// Features (one 6D column per window frame), in the arm frame of hemisphere.h (body-centred and
+// mirrored for a left hand): the stage-1 mapped hand relative to the pointing shoulder p_t
+// (metres, eq. 4) and its velocity v_t = (p_t - p_(t-1)) * model_fps (m/s, eq. 5 divided by the
+// frame period). The window is defined in seconds and resampled onto the model's own rate, so a
+// model trained at 10 frames/s scores 30 or 50 frames/s input on the same time grid.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <deque>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hmm/hmm.h"
+
+namespace pointing::hmm {
+
+enum class Phase { kNonGesture = 0, kMoveTo = 1, kPointTo = 2 };
+inline constexpr int kPhaseCount = 3;
+/// non_gesture, move_to, point_to (the names of labels.csv).
+std::string_view PhaseName(Phase phase);
+
+/// Which stage-1 output feeds stage 2.
+enum class SpottingInput {
+  kStateMean = 0,  ///< mu(q_t) of eq. 3 (the paper)
+  kPosterior = 1,  ///< the forward-filtered, interpolated direction (`hmm_posterior`)
+};
+
+struct SpottingOptions {
+  /// Stage-1 output the features are made from (a property of the trained model).
+  SpottingInput input = SpottingInput::kStateMean;
+  double model_fps = 10.0;  ///< rate the window is resampled to, frames/s (paper: ~10)
+  double window_s = 0.5;    ///< window length, seconds (paper: 5 frames at 10 frames/s)
+  int states = 3;           ///< per HMM (paper: 3, left-right)
+  int components = 2;       ///< Gaussians per state (paper: 2)
+  CovarianceType covariance_type = CovarianceType::kFull;
+  /// Covariance floor, m^2 for positions and (m/s)^2 for velocities (1e-4 = 1 cm, 1 cm/s).
+  double covariance_floor = 1e-4;
+  double self_transition = 0.5;  ///< a_ii of the initial left-right model before Baum-Welch
+  int max_iterations = 50;       ///< Baum-Welch
+  double tolerance = 1e-5;       ///< Baum-Welch gain per frame, nats
+  std::uint64_t seed = 1;        ///< k-means initialisation
+
+  /// Window length in model frames: round(window_s * model_fps), at least 2.
+  int window_frames() const;
+  /// @throws std::invalid_argument naming the first bad field.
+  void Validate() const;
+};
+
+struct SpottingTrainingSummary {
+  std::array<int, kPhaseCount> windows{};  ///< training windows per class
+  std::array<BaumWelchSummary, kPhaseCount> baum_welch;
+  std::string BriefReport() const;
+};
+
+class SpottingModel {
+ public:
+  SpottingModel() = default;
+  /// @throws std::invalid_argument unless each HMM has 6D emissions.
+  SpottingModel(const SpottingOptions& options, std::array<Hmm, kPhaseCount> models);
+  /// Baum-Welch on isolated windows per class (index = Phase), each a 6 x window_frames Sequence.
+  /// @throws std::invalid_argument if a class has no window.
+  static SpottingModel Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
+                             const SpottingOptions& options,
+                             SpottingTrainingSummary* summary = nullptr);
+
+  const SpottingOptions& options() const { return options_; }
+  const std::array<Hmm, kPhaseCount>& models() const { return models_; }
+  /// log p(O | lambda_C) for each class (eq. 7-8).
+  std::array<double, kPhaseCount> LogLikelihoods(const Sequence& window) const;
+  /// C_max = argmax_C p(O | lambda_C) (eq. 6).
+  static Phase Classify(const std::array<double, kPhaseCount>& log_likelihoods);
+
+ private:
+  SpottingOptions options_;
+  std::array<Hmm, kPhaseCount> models_;
+};
+
+/// Online resampler of the stage-1 hand onto the model's time grid. The window ends at the
+/// latest pushed time; samples at t_end - k / model_fps are interpolated linearly in time.
+class FeatureWindow {
+ public:
+  FeatureWindow(double model_fps, int window_frames);
+  void Reset();
+  /// Appends one stage-1 position (arm frame, metres). Times must increase; a time that does not
+  /// (a repeated frame) replaces nothing and is ignored.
+  void Push(double time_s, const Eigen::Vector3d& position_arm);
+  /// 6 x window_frames features, or nullopt while the history is shorter than the window.
+  std::optional<Sequence> Window() const;
+  double model_fps() const { return model_fps_; }
+  int window_frames() const { return window_frames_; }
+
+ private:
+  double model_fps_;
+  int window_frames_;
+  std::deque<std::pair<double, Eigen::Vector3d>> history_;
+};
+
+}  // namespace pointing::hmm

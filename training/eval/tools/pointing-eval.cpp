@@ -1,0 +1,81 @@
+// pointing-eval --data DATASET --report DIR [--models MODELS_DIR]
+//
+// Without --models: leave-one-subject-out cross-validation (each fold trained with the code of
+// pointing-train on the other subjects). With --models: those models scored on every subject.
+// Writes DIR/report.json, CSVs, PNG plots and DIR/report.md; prints report.json on stdout.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <boost/program_options.hpp>
+#include <iostream>
+
+#include "common/check.h"
+#include "dataset/io.h"
+#include "eval/evaluate.h"
+#include "eval/report.h"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-eval"));
+  std::string data, report, models, default_estimator;
+  pointing::eval::EvalOptions options;
+  bool no_plots = false, quiet = false;
+  po::options_description desc(
+      "pointing-eval --data DATASET --report DIR [--models MODELS_DIR]\n"
+      "Leave-one-subject-out evaluation (or scoring of given models); see docs/evaluation.md");
+  desc.add_options()("help,h", "this help")("data", po::value(&data), "dataset folder (required)")(
+      "report", po::value(&report), "report folder to write (required)")(
+      "models", po::value(&models),
+      "models folder (hemisphere.yml, spotting.yml): score these instead of cross-validating")(
+      "default-estimator", po::value(&default_estimator)->default_value(options.default_estimator),
+      "estimator reported as `default` and used for target selection, cursor and guidance")(
+      "threads", po::value(&options.threads)->default_value(options.threads),
+      "folds run at once")("no-plots", po::bool_switch(&no_plots), "do not run plots.py")(
+      "quiet,q", po::bool_switch(&quiet), "warnings and errors only on stderr");
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    if (data.empty() || report.empty()) {
+      std::cerr << "pointing-eval: --data and --report are required (see --help)\n";
+      return 2;
+    }
+    if (quiet) spdlog::set_level(spdlog::level::warn);
+    options.default_estimator = default_estimator;
+    std::string why;
+    if (!options.IsValid(&why)) {
+      std::cerr << "pointing-eval: " << why << "\n";
+      return 2;
+    }
+    std::string command_line = "pointing-eval";
+    for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+
+    const pointing::dataset::Dataset dataset = pointing::dataset::ReadDataset(data);
+    spdlog::info("read {} takes of {} subjects from {}", dataset.takes.size(),
+                 dataset.Subjects().size(), data);
+    pointing::eval::EvalSummary summary;
+    if (models.empty()) {
+      summary = pointing::eval::CrossValidate(dataset, pointing::eval::MakeTrainer(options.training), options);
+    } else {
+      summary = pointing::eval::ScoreModels(dataset, pointing::training::LoadModels(models), options);
+    }
+    for (const auto& w : summary.warnings) spdlog::warn("{}", w);
+    pointing::eval::ReportOptions report_options;
+    report_options.plots = !no_plots;
+    pointing::eval::WriteReport(report, summary, options, command_line, report_options);
+    spdlog::info("{}", summary.BriefReport());
+    spdlog::info("wrote {}/report.json and report.md", report);
+    std::cout << pointing::eval::ReportToJson(summary, options).dump(2) << "\n";
+    return 0;
+  } catch (const po::error& e) {
+    std::cerr << "pointing-eval: " << e.what() << " (see --help)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "pointing-eval: " << e.what() << "\n";
+  }
+  return 2;
+}

@@ -1,0 +1,85 @@
+// pointing-train --data DATASET --out MODELS_DIR [--subjects a,b] [--exclude-subjects c]
+//
+// Trains the cascade's two stages from a dataset in the recording format and writes
+// MODELS_DIR/hemisphere.yml and MODELS_DIR/spotting.yml. Summary on stdout, logs and the progress
+// bar on stderr; exit 2 with one line on stderr for bad input.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <boost/program_options.hpp>
+#include <boost/timer/progress_display.hpp>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/check.h"
+#include "dataset/io.h"
+#include "training/training.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("pointing-train");
+  spdlog::set_default_logger(logger);
+  std::string data_dir, out_dir, subjects, exclude;
+  po::options_description desc("pointing-train: train the cascade HMMs from a dataset");
+  desc.add_options()("help,h", "show this help")(
+      "data", po::value<std::string>(&data_dir)->required(), "dataset folder (scene.yml + takes)")(
+      "out", po::value<std::string>(&out_dir)->required(), "models folder to write")(
+      "subjects", po::value<std::string>(&subjects)->default_value(""),
+      "comma-separated subjects to use (default: all)")(
+      "exclude-subjects", po::value<std::string>(&exclude)->default_value(""),
+      "comma-separated subjects to leave out")("no-progress", "do not draw the progress bar");
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    pointing::training::TrainOptions options;
+    options.subjects = SplitList(subjects);
+    options.exclude_subjects = SplitList(exclude);
+
+    const pointing::dataset::Dataset data = pointing::dataset::ReadDataset(data_dir);
+    if (data.takes.empty()) throw pointing::FileError(data_dir, "", "dataset has no takes");
+    std::unique_ptr<boost::timer::progress_display> bar;
+    pointing::training::TrainingSummary summary;
+    const bool show = !vm.count("no-progress");
+    const auto models =
+        pointing::training::Train(data, options, &summary, [&](int done, int total) {
+          if (!show) return;
+          if (!bar) bar = std::make_unique<boost::timer::progress_display>(total, std::cerr);
+          while (static_cast<int>(bar->count()) < done) ++(*bar);
+        });
+    for (const auto& s : summary.skipped) spdlog::warn("skipped {}", s);
+    pointing::training::SaveModels(out_dir, models);
+    std::cout << summary.Report() << "\nmodels written to " << out_dir << "\n";
+    return 0;
+  } catch (const po::error& e) {
+    std::cerr << "pointing-train: " << e.what() << " (see --help)\n";
+    return 2;
+  } catch (const pointing::FileError& e) {
+    std::cerr << "pointing-train: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "pointing-train: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,277 @@
+#include "training/training.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include "common/check.h"
+#include "hmm/model_io.h"
+
+namespace pointing::training {
+namespace {
+
+std::optional<Eigen::Vector3d> Copy(const dataset::OptionalPoint& p) {
+  if (p && p->allFinite()) return *p;
+  return std::nullopt;
+}
+
+std::unordered_map<std::int64_t, const dataset::LabelRow*> LabelsByFrame(
+    const dataset::Take& take) {
+  std::unordered_map<std::int64_t, const dataset::LabelRow*> by_frame;
+  if (take.labels)
+    for (const auto& l : *take.labels) by_frame[l.frame] = &l;
+  return by_frame;
+}
+
+// Where the line from `head` towards `target` leaves the sphere (centre, radius); nullopt if the
+// head lies outside the sphere and the line misses it.
+std::optional<Eigen::Vector3d> ExitPoint(const Eigen::Vector3d& head, const Eigen::Vector3d& target,
+                                         const Eigen::Vector3d& centre, double radius) {
+  Eigen::Vector3d d = target - head;
+  if (d.norm() < 1e-9) return std::nullopt;
+  d.normalize();
+  const Eigen::Vector3d m = head - centre;
+  const double b = m.dot(d);
+  const double c = m.squaredNorm() - radius * radius;
+  const double disc = b * b - c;
+  if (disc < 0) return std::nullopt;
+  const double s = -b + std::sqrt(disc);
+  if (s <= 0) return std::nullopt;
+  return head + s * d;
+}
+
+}  // namespace
+
+hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row) {
+  hmm::BodyFrame f;
+  f.time_s = row.time_s;
+  f.head_camera = Copy(row.head);
+  f.left_hand_camera = Copy(row.left_hand);
+  f.right_hand_camera = Copy(row.right_hand);
+  f.left_shoulder_camera = Copy(row.left_shoulder);
+  f.right_shoulder_camera = Copy(row.right_shoulder);
+  f.left_elbow_camera = Copy(row.left_elbow);
+  f.right_elbow_camera = Copy(row.right_elbow);
+  return f;
+}
+
+hmm::Phase ToPhase(dataset::Phase phase) {
+  return static_cast<hmm::Phase>(static_cast<int>(phase));
+}
+
+hmm::Hand ToHand(dataset::Hand hand) {
+  switch (hand) {
+    case dataset::Hand::kLeft:
+      return hmm::Hand::kLeft;
+    case dataset::Hand::kRight:
+      return hmm::Hand::kRight;
+    default:
+      return hmm::Hand::kNone;
+  }
+}
+
+hmm::BodyOptions BodyOptionsFor(const dataset::Dataset& data, const dataset::Take& take,
+                                const TrainOptions& options) {
+  hmm::BodyOptions body = options.body;
+  const dataset::Scene& scene = data.SceneOf(take);
+  body.floor_point_camera = scene.floor_point;
+  body.floor_normal_camera = scene.floor_normal.normalized();
+  if (take.meta) {
+    if (options.use_meta_height && take.meta->height_m) body.height_m = take.meta->height_m;
+    if (options.use_meta_handedness) body.handedness = ToHand(take.meta->handedness);
+  }
+  return body;
+}
+
+std::vector<const dataset::Take*> SelectTakes(const dataset::Dataset& data,
+                                              const TrainOptions& options,
+                                              std::vector<std::string>* skipped) {
+  const std::set<std::string> want(options.subjects.begin(), options.subjects.end());
+  const std::set<std::string> drop(options.exclude_subjects.begin(),
+                                   options.exclude_subjects.end());
+  std::vector<const dataset::Take*> out;
+  for (const auto& take : data.takes) {
+    if (!want.empty() && !want.count(take.subject)) continue;
+    if (drop.count(take.subject)) continue;
+    if (!take.labels) {
+      if (skipped)
+        skipped->push_back(take.subject + "/" + take.name + ": no labels.csv (unlabelled)");
+      continue;
+    }
+    out.push_back(&take);
+  }
+  return out;
+}
+
+std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
+                                                     const hmm::BodyOptions& body,
+                                                     const hmm::HemisphereOptions& options) {
+  (void)options;
+  std::vector<hmm::HemisphereSample> samples;
+  if (!take.labels) return samples;
+  const auto labels = LabelsByFrame(take);
+  const hmm::HemisphereGrid grid;
+  hmm::BodyEstimator estimator(body);
+  for (const auto& row : take.tracks) {
+    const hmm::BodyFrame frame = ToBodyFrame(row);
+    const auto est = estimator.Update(frame);  // every row, so the height filter sees them all
+    const auto it = labels.find(row.frame);
+    if (!est || it == labels.end()) continue;
+    const dataset::LabelRow& label = *it->second;
+    if (label.phase != dataset::Phase::kPointTo || !label.target_point) continue;
+    const hmm::Hand hand = ToHand(label.hand);
+    if (hand == hmm::Hand::kNone || !frame.head_camera) continue;
+    const auto& observed =
+        hand == hmm::Hand::kLeft ? frame.left_hand_camera : frame.right_hand_camera;
+    if (!observed) continue;
+    const Eigen::Vector3d& shoulder = est->Shoulder(hand);
+    const Eigen::Matrix3d r = est->ArmFrame(hand);
+    const double radius = est->arm_length_m;
+    const auto ideal = ExitPoint(*frame.head_camera, *label.target_point, shoulder, radius);
+    if (!ideal) continue;
+    hmm::HemisphereSample s;
+    s.observation_arm = r.transpose() * (*observed - shoulder) / radius;
+    s.state = grid.Nearest(r.transpose() * (*ideal - shoulder));
+    s.small = label.scale == dataset::Scale::kSmall;
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
+                     const std::shared_ptr<const hmm::HemisphereModel>& stage1,
+                     const hmm::SpottingOptions& options,
+                     std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount>* windows) {
+  if (!take.labels) return;
+  const auto labels = LabelsByFrame(take);
+  hmm::CascadeOptions co;
+  co.body = body;
+  hmm::Cascade cascade(stage1, nullptr, co, options);
+  for (const auto& row : take.tracks) {
+    hmm::CascadeOutput out = cascade.Process(ToBodyFrame(row));
+    const auto it = labels.find(row.frame);
+    if (!out.window || it == labels.end()) continue;
+    (*windows)[static_cast<int>(ToPhase(it->second->phase))].push_back(std::move(*out.window));
+  }
+}
+
+std::string TrainingSummary::Report() const {
+  std::ostringstream os;
+  os << "takes used: " << takes_used << ", skipped: " << skipped.size()
+     << ", subjects: " << subjects.size() << "\n";
+  os << "gestures per phase:";
+  for (const auto& [k, v] : gestures_per_phase) os << " " << k << "=" << v;
+  os << "\npoint_to gestures per scale:";
+  for (const auto& [k, v] : gestures_per_scale) os << " " << k << "=" << v;
+  os << "\nstage 1: " << hemisphere_samples << " point_to samples, " << hemisphere.message << ", "
+     << hemisphere.total_iterations << " EM iterations, log-likelihood "
+     << hemisphere.log_likelihood << "\nstage 2: " << spotting.BriefReport() << "\n";
+  for (int c = 0; c < hmm::kPhaseCount; ++c) {
+    const auto& bw = spotting.baum_welch[c];
+    os << "  " << hmm::PhaseName(static_cast<hmm::Phase>(c)) << ": " << bw.iterations
+       << " Baum-Welch iterations, final log-likelihood "
+       << (bw.log_likelihood.empty() ? 0.0 : bw.log_likelihood.back()) << "\n";
+  }
+  os << "time: " << seconds << " s";
+  return os.str();
+}
+
+Models Train(const dataset::Dataset& data, const TrainOptions& options, TrainingSummary* summary,
+             const std::function<void(int, int)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  TrainingSummary local;
+  TrainingSummary& s = summary ? *summary : local;
+  s = TrainingSummary{};
+  const std::vector<const dataset::Take*> takes = SelectTakes(data, options, &s.skipped);
+  POINTING_CHECK(!takes.empty(), "no labelled take selected for training");
+  s.takes_used = static_cast<int>(takes.size());
+  std::set<std::string> subjects;
+  for (const auto* t : takes) subjects.insert(t->subject);
+  s.subjects.assign(subjects.begin(), subjects.end());
+  for (const auto* t : takes) {
+    const auto& labels = *t->labels;
+    for (size_t i = 0; i < labels.size(); ++i) {
+      if (i > 0 && labels[i].phase == labels[i - 1].phase &&
+          labels[i].frame == labels[i - 1].frame + 1)
+        continue;  // inside a segment
+      s.gestures_per_phase[std::string(dataset::ToString(labels[i].phase))]++;
+      if (labels[i].phase == dataset::Phase::kPointTo)
+        s.gestures_per_scale[std::string(dataset::ToString(labels[i].scale))]++;
+    }
+  }
+  const int total = 2 * static_cast<int>(takes.size()) + 2;
+  int done = 0;
+  auto tick = [&] {
+    ++done;
+    if (progress) progress(done, total);
+  };
+
+  std::vector<hmm::HemisphereSample> samples;
+  for (const auto* t : takes) {
+    auto more = HemisphereSamples(*t, BodyOptionsFor(data, *t, options), options.hemisphere);
+    samples.insert(samples.end(), more.begin(), more.end());
+    tick();
+  }
+  s.hemisphere_samples = static_cast<int>(samples.size());
+  auto stage1 = std::make_shared<const hmm::HemisphereModel>(
+      hmm::HemisphereModel::Train(samples, options.hemisphere, &s.hemisphere));
+  tick();
+
+  std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount> windows;
+  for (const auto* t : takes) {
+    SpottingWindows(*t, BodyOptionsFor(data, *t, options), stage1, options.spotting, &windows);
+    tick();
+  }
+  if (options.max_windows_per_class > 0) {
+    for (auto& w : windows) {
+      const size_t limit = static_cast<size_t>(options.max_windows_per_class);
+      if (w.size() <= limit) continue;
+      std::vector<hmm::Sequence> kept;
+      kept.reserve(limit);
+      for (size_t i = 0; i < limit; ++i) kept.push_back(std::move(w[i * w.size() / limit]));
+      w = std::move(kept);
+    }
+  }
+  auto stage2 = std::make_shared<const hmm::SpottingModel>(
+      hmm::SpottingModel::Train(windows, options.spotting, &s.spotting));
+  tick();
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return Models{stage1, stage2};
+}
+
+void SaveModels(const std::filesystem::path& models_dir, const Models& models) {
+  POINTING_CHECK(models.hemisphere && models.spotting, "both stages are needed to save models");
+  std::filesystem::create_directories(models_dir);
+  hmm::SaveHemisphereModel(models_dir / hmm::kHemisphereFile, *models.hemisphere);
+  hmm::SaveSpottingModel(models_dir / hmm::kSpottingFile, *models.spotting);
+}
+
+Models LoadModels(const std::filesystem::path& models_dir) {
+  Models m;
+  m.hemisphere = std::make_shared<const hmm::HemisphereModel>(
+      hmm::LoadHemisphereModel(models_dir / hmm::kHemisphereFile));
+  m.spotting = std::make_shared<const hmm::SpottingModel>(
+      hmm::LoadSpottingModel(models_dir / hmm::kSpottingFile));
+  return m;
+}
+
+std::vector<hmm::CascadeOutput> RunCascade(const dataset::Dataset& data, const dataset::Take& take,
+                                           const Models& models, const TrainOptions& options) {
+  hmm::CascadeOptions co;
+  co.body = BodyOptionsFor(data, take, options);
+  hmm::Cascade cascade(models.hemisphere, models.spotting, co);
+  std::vector<hmm::CascadeOutput> out;
+  out.reserve(take.tracks.size());
+  for (const auto& row : take.tracks) {
+    out.push_back(cascade.Process(ToBodyFrame(row)));
+    out.back().window.reset();  // keep memory small
+  }
+  return out;
+}
+
+}  // namespace pointing::training

@@ -1,0 +1,99 @@
+// Turning recorded takes (the recording format) into training samples for the cascade, training
+// both stages, and running a trained cascade over a take. pointing-train uses it, and so can
+// pointing-eval (issue 7): the same code builds the samples for every fold.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dataset/types.h"
+#include "hmm/cascade.h"
+#include "hmm/hemisphere.h"
+#include "hmm/spotting.h"
+
+namespace pointing::training {
+
+struct TrainOptions {
+  hmm::HemisphereOptions hemisphere;
+  hmm::SpottingOptions spotting;
+  /// Body-estimation defaults; the floor of each take's scene is filled in per take.
+  hmm::BodyOptions body;
+  /// Use meta.yml height_m / handedness as known facts (off: a robot does not know them).
+  bool use_meta_height = false;
+  bool use_meta_handedness = false;
+  /// At most this many stage-2 windows per class (an even stride over all of them) keep
+  /// Baum-Welch fast on big corpora; 0 = no limit.
+  int max_windows_per_class = 6000;
+  /// Subjects to use (empty = all) and to leave out.
+  std::vector<std::string> subjects;
+  std::vector<std::string> exclude_subjects;
+};
+
+struct Models {
+  std::shared_ptr<const hmm::HemisphereModel> hemisphere;
+  std::shared_ptr<const hmm::SpottingModel> spotting;
+};
+
+struct TrainingSummary {
+  int takes_used = 0;
+  std::vector<std::string> skipped;  ///< "subject/take: reason"
+  std::vector<std::string> subjects;
+  std::map<std::string, int> gestures_per_phase;  ///< labelled segments per phase name
+  std::map<std::string, int> gestures_per_scale;  ///< point_to segments per scale name
+  int hemisphere_samples = 0;
+  hmm::HemisphereTrainingSummary hemisphere;
+  hmm::SpottingTrainingSummary spotting;
+  double seconds = 0.0;
+  /// Multi-line human-readable report (what pointing-train prints).
+  std::string Report() const;
+};
+
+/// The hmm module's view of a tracks.csv row.
+hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row);
+hmm::Phase ToPhase(dataset::Phase phase);
+hmm::Hand ToHand(dataset::Hand hand);
+
+/// Body options for one take: `base` plus the scene's floor (and meta facts when asked).
+hmm::BodyOptions BodyOptionsFor(const dataset::Dataset& data, const dataset::Take& take,
+                                const TrainOptions& options);
+
+/// Takes selected by options.subjects / exclude_subjects, labelled ones only; unlabelled takes go
+/// to `skipped` with a reason.
+std::vector<const dataset::Take*> SelectTakes(const dataset::Dataset& data,
+                                              const TrainOptions& options,
+                                              std::vector<std::string>* skipped);
+
+/// Stage-1 samples of one take: every labelled point_to frame whose hand and target are known,
+/// its state = the grid state nearest to where the head->target line meets the hemisphere.
+std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
+                                                     const hmm::BodyOptions& body,
+                                                     const hmm::HemisphereOptions& options);
+
+/// Stage-2 windows of one take: the take is run through a stage-1-only cascade and every labelled
+/// frame with a full window adds that window to the class of its label.
+void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
+                     const std::shared_ptr<const hmm::HemisphereModel>& stage1,
+                     const hmm::SpottingOptions& options,
+                     std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount>* windows);
+
+/// Trains stage 1, then stage 2 on stage-1 outputs, from the selected takes. `progress` (may be
+/// empty) is called with (done, total) work units.
+/// @throws std::invalid_argument if no labelled take is selected or a class has no window.
+Models Train(const dataset::Dataset& data, const TrainOptions& options, TrainingSummary* summary,
+             const std::function<void(int, int)>& progress = {});
+
+/// models_dir/hemisphere.yml and models_dir/spotting.yml.
+void SaveModels(const std::filesystem::path& models_dir, const Models& models);
+/// @throws FileError naming the file and key.
+Models LoadModels(const std::filesystem::path& models_dir);
+
+/// Runs a fresh cascade over every row of a take.
+std::vector<hmm::CascadeOutput> RunCascade(const dataset::Dataset& data, const dataset::Take& take,
+                                           const Models& models, const TrainOptions& options = {});
+
+}  // namespace pointing::training
