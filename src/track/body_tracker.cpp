@@ -1,0 +1,494 @@
+#include "track/body_tracker.h"
+
+#include <spdlog/spdlog.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "common/check.h"
+
+namespace pointing::track {
+namespace {
+
+constexpr int kHead = 0;
+constexpr int kLeft = 1;
+constexpr int kRight = 2;
+
+struct Part {
+  explicit Part(const ParticleFilterOptions& o) : filter(o) {}
+  double radius_m = 0.05;     ///< likelihood window half-size
+  double repulsion_m = 0.06;  ///< exclusion sphere
+  ParticleFilter3D filter;
+  bool tracked = false;
+  int failing = 0;
+  Eigen::Vector3d estimate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d predicted = Eigen::Vector3d::Zero();
+  double confidence = 0.0;
+  bool detected_now = false;
+  // Observation of the frame around the particles.
+  cv::Rect roi;
+  cv::Mat scores;  ///< CV_8UC1 skin scores of roi
+  cv::Mat depth;   ///< CV_32FC1 metres of roi, NaN unknown
+  // Similarity check memory.
+  bool has_previous = false;
+  double previous_fill = 0.0;
+  detect::ChromaHistogram previous_histogram{};
+};
+
+ParticleFilterOptions Seeded(ParticleFilterOptions o, std::uint64_t seed, int part) {
+  o.seed = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(part) * 7919ull + 1ull;
+  return o;
+}
+
+}  // namespace
+
+std::string_view ToString(PartStatus status) {
+  switch (status) {
+    case PartStatus::kNotObserved:
+      return "not_observed";
+    case PartStatus::kDetected:
+      return "detected";
+    case PartStatus::kTracked:
+      return "tracked";
+  }
+  return "unknown";
+}
+
+dataset::TrackRow ToTrackRow(const BodyState& state) {
+  dataset::TrackRow row;
+  row.frame = state.frame;
+  row.time_s = state.time_s;
+  if (state.head.observed()) row.head = state.head.p_camera;
+  if (state.left_hand.observed()) row.left_hand = state.left_hand.p_camera;
+  if (state.right_hand.observed()) row.right_hand = state.right_hand.p_camera;
+  row.left_shoulder = state.left_shoulder;
+  row.right_shoulder = state.right_shoulder;
+  return row;
+}
+
+std::string BodyTrackerSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "frames=" << frames << " detections full/hand=" << full_detections << "/"
+      << hand_detections << " face VJ/fallback=" << face_viola_jones << "/" << face_fallback
+      << " failures=" << failures << " observed head/left/right=" << observed_frames[0] << "/"
+      << observed_frames[1] << "/" << observed_frames[2];
+  return out.str();
+}
+
+struct BodyTracker::Impl {
+  Impl(const detect::StereoCamera& camera, const BodyTrackerOptions& o)
+      : depth(camera, o.depth),
+        face(o.face),
+        hands(o.hands),
+        parts{Part(Seeded(o.face_filter, o.seed, 0)), Part(Seeded(o.hand_filter, o.seed, 1)),
+              Part(Seeded(o.hand_filter, o.seed, 2))} {
+    parts[kHead].radius_m = o.likelihood.face_radius_m;
+    parts[kHead].repulsion_m = o.repulsion.face_radius_m;
+    for (int i : {kLeft, kRight}) {
+      parts[i].radius_m = o.likelihood.hand_radius_m;
+      parts[i].repulsion_m = o.repulsion.hand_radius_m;
+    }
+  }
+
+  detect::DepthProvider depth;
+  detect::FaceDetector face;
+  detect::HandDetector hands;
+  std::optional<detect::SkinModel> skin;
+  std::array<Part, 3> parts;
+  // The person region at the last full detection, and where the face was then.
+  bool have_person = false;
+  cv::Rect person_box;
+  double person_depth_m = 0.0;
+  Eigen::Vector2d face_px_at_detection = Eigen::Vector2d::Zero();
+  double shoulder_half_width_m = 0.18;
+  int frames_since_hand_detection = 0;
+  cv::Mat gray;
+};
+
+BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOptions& options)
+    : camera_(camera), options_(options) {
+  POINTING_CHECK(camera.IsValid(), "BodyTracker needs a valid camera");
+  POINTING_CHECK(options.likelihood.grid >= 2 && options.likelihood.grid <= 16,
+                 "LikelihoodOptions::grid must be in 2..16");
+  POINTING_CHECK(options.likelihood.depth_sigma_m > 0.0,
+                 "LikelihoodOptions::depth_sigma_m must be > 0");
+  POINTING_CHECK(options.similarity.failure_frames >= 1,
+                 "SimilarityOptions::failure_frames must be >= 1");
+  POINTING_CHECK(options.hand_redetect_interval >= 1, "hand_redetect_interval must be >= 1");
+  impl_ = std::make_unique<Impl>(camera, options);
+}
+
+BodyTracker::~BodyTracker() = default;
+
+const std::optional<detect::SkinModel>& BodyTracker::skin_model() const { return impl_->skin; }
+
+void BodyTracker::Reset() {
+  for (auto& p : impl_->parts) {
+    p.tracked = false;
+    p.failing = 0;
+    p.has_previous = false;
+  }
+  impl_->have_person = false;
+  impl_->skin.reset();
+}
+
+namespace {
+
+/// Window of a part at p_camera, pixels.
+cv::Rect WindowOf(const detect::StereoCamera& camera, const Eigen::Vector3d& p, double radius_m) {
+  const Eigen::Vector2d uv = camera.Project(p);
+  const double h = camera.Pixels(radius_m, p.z());
+  return cv::Rect(
+      cv::Point(static_cast<int>(std::floor(uv.x() - h)), static_cast<int>(std::floor(uv.y() - h))),
+      cv::Point(static_cast<int>(std::ceil(uv.x() + h)) + 1,
+                static_cast<int>(std::ceil(uv.y() + h)) + 1));
+}
+
+/// Skin scores and depth of the pixels around a part's particles.
+void Observe(const detect::StereoCamera& camera, const detect::SkinModel& skin, const cv::Mat& bgr,
+             detect::DepthProvider* depth, Part* part) {
+  double u0 = std::numeric_limits<double>::max(), v0 = u0, u1 = -u0, v1 = -u0;
+  double z0 = std::numeric_limits<double>::max(), z1 = 0.0;
+  for (const auto& p : part->filter.particles()) {
+    if (p.z() < 0.2) continue;
+    const Eigen::Vector2d uv = camera.Project(p);
+    const double h = camera.Pixels(part->radius_m, p.z());
+    u0 = std::min(u0, uv.x() - h), u1 = std::max(u1, uv.x() + h);
+    v0 = std::min(v0, uv.y() - h), v1 = std::max(v1, uv.y() + h);
+    z0 = std::min(z0, p.z()), z1 = std::max(z1, p.z());
+  }
+  if (z1 <= 0.0) {
+    part->roi = cv::Rect();
+    return;
+  }
+  // A scattered cloud is capped at 4 window sizes around the prediction.
+  const Eigen::Vector2d c = camera.Project(part->predicted);
+  const double cap = 4.0 * camera.Pixels(part->radius_m, std::max(0.3, part->predicted.z()));
+  u0 = std::max(u0, c.x() - cap), u1 = std::min(u1, c.x() + cap);
+  v0 = std::max(v0, c.y() - cap), v1 = std::min(v1, c.y() + cap);
+  const cv::Rect wanted(
+      cv::Point(static_cast<int>(std::floor(u0)), static_cast<int>(std::floor(v0))),
+      cv::Point(static_cast<int>(std::ceil(u1)) + 1, static_cast<int>(std::ceil(v1)) + 1));
+  part->roi = skin.Classify(bgr, wanted, &part->scores);
+  if (part->roi.empty()) return;
+  cv::Mat z;
+  depth->Roi(part->roi, z0 - 0.2, z1 + 0.2, &z);
+  z.copyTo(part->depth);
+}
+
+/// Likelihood of a part at p_camera: mean over a grid in its window of skin score x depth
+/// consistency (paper: skin colour observation, depth difference in the observation).
+double Likelihood(const detect::StereoCamera& camera, const LikelihoodOptions& o, const Part& part,
+                  const Eigen::Vector3d& p) {
+  if (part.roi.empty() || p.z() < 0.2) return 0.0;
+  const Eigen::Vector2d uv = camera.Project(p);
+  const double h = camera.Pixels(part.radius_m, p.z());
+  const double inv_two_sigma2 = 1.0 / (2.0 * o.depth_sigma_m * o.depth_sigma_m);
+  const int g = o.grid;
+  double sum = 0.0;
+  for (int i = 0; i < g; ++i) {
+    const int v =
+        static_cast<int>(std::floor(uv.y() + h * ((2.0 * i + 1.0) / g - 1.0))) - part.roi.y;
+    if (v < 0 || v >= part.roi.height) continue;
+    const auto* s_row = part.scores.ptr<std::uint8_t>(v);
+    const float* z_row = part.depth.ptr<float>(v);
+    for (int j = 0; j < g; ++j) {
+      const int u =
+          static_cast<int>(std::floor(uv.x() + h * ((2.0 * j + 1.0) / g - 1.0))) - part.roi.x;
+      if (u < 0 || u >= part.roi.width || s_row[u] == 0) continue;
+      const float z = z_row[u];
+      const double dz = z - p.z();
+      const double k =
+          std::isfinite(z) ? std::exp(-dz * dz * inv_two_sigma2) : o.missing_depth_factor;
+      sum += s_row[u] * (1.0 / 255.0) * k;
+    }
+  }
+  return sum / (g * g);
+}
+
+/// Share of skin pixels of a window inside the part's observation.
+double Fill(const Part& part, const cv::Rect& window, std::uint8_t threshold) {
+  const cv::Rect w = window & part.roi;
+  if (window.area() <= 0) return 0.0;
+  int n = 0;
+  for (int r = w.y; r < w.br().y; ++r) {
+    const auto* s = part.scores.ptr<std::uint8_t>(r - part.roi.y);
+    for (int c = w.x; c < w.br().x; ++c) n += s[c - part.roi.x] >= threshold;
+  }
+  return static_cast<double>(n) / window.area();
+}
+
+}  // namespace
+
+BodyState BodyTracker::Process(const FrameInput& input) {
+  POINTING_CHECK(input.left.type() == CV_8UC3,
+                 "BodyTracker::Process needs a CV_8UC3 BGR left image");
+  POINTING_CHECK(input.left.cols == camera_.width && input.left.rows == camera_.height,
+                 "BodyTracker::Process: image size differs from the camera's");
+  Impl& m = *impl_;
+  if (!input.depth_mm.empty()) {
+    m.depth.SetDepthImage(input.depth_mm);
+  } else {
+    m.depth.SetStereo(input.left, input.right);
+  }
+  BodyState state;
+  state.frame = input.frame;
+  state.time_s = input.time_s;
+  ++summary_.frames;
+  for (auto& p : m.parts) p.detected_now = false;
+
+  const auto& lo = options_.likelihood;
+  const auto init_part = [&](int index, const Eigen::Vector3d& p, bool depth_measured) {
+    Part& part = m.parts[index];
+    part.filter.Initialize(p, 0.015, depth_measured ? 0.03 : 0.15);
+    part.estimate = p;
+    part.predicted = p;
+    part.tracked = true;
+    part.failing = 0;
+    part.detected_now = true;
+    Observe(camera_, *m.skin, input.left, &m.depth, &part);
+    part.confidence = Likelihood(camera_, lo, part, p);
+    const cv::Rect w = WindowOf(camera_, p, part.radius_m);
+    part.previous_fill = Fill(part, w, m.skin->threshold());
+    part.previous_histogram = m.skin->Histogram(input.left, w);
+    part.has_previous = true;
+  };
+
+  // Hand (re)detection for the hands that are not tracked, inside the person region moved with
+  // the face, away from the face and the tracked hand.
+  const auto detect_hands = [&]() {
+    if (!m.skin || !m.parts[kHead].tracked || !m.have_person) return;
+    const Eigen::Vector2d face_px = camera_.Project(m.parts[kHead].estimate);
+    const Eigen::Vector2d shift = face_px - m.face_px_at_detection;
+    detect::PersonRegion person;
+    person.box = m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
+    person.depth_m = m.parts[kHead].estimate.z();
+    const cv::Rect region = m.hands.SearchRegion(person, camera_);
+    std::vector<cv::Rect> exclude;
+    {
+      const double s = options_.hands.face_exclusion_scale;
+      exclude.push_back(
+          WindowOf(camera_, m.parts[kHead].estimate, s * 1.2 * m.parts[kHead].radius_m));
+    }
+    for (int i : {kLeft, kRight}) {
+      if (m.parts[i].tracked)
+        exclude.push_back(WindowOf(camera_, m.parts[i].estimate, 2.5 * m.parts[i].radius_m));
+    }
+    std::vector<detect::HandBlob> blobs =
+        m.hands.Blobs(input.left, *m.skin, region, exclude, person.depth_m, camera_, &m.depth);
+    ++summary_.hand_detections;
+    state.hand_detection_ran = true;
+    m.frames_since_hand_detection = 0;
+    const bool left_lost = !m.parts[kLeft].tracked, right_lost = !m.parts[kRight].tracked;
+    // Blobs too close to a tracked hand are that hand.
+    std::erase_if(blobs, [&](const detect::HandBlob& b) {
+      for (int i : {kLeft, kRight}) {
+        if (m.parts[i].tracked && (b.p_camera - m.parts[i].estimate).norm() < 0.15) return true;
+      }
+      return false;
+    });
+    if (blobs.empty()) return;
+    const bool faces_camera = options_.hands.person_faces_camera;
+    if (left_lost && right_lost) {
+      if (blobs.size() >= 2) {
+        const bool first_right = blobs[0].centre_px.x > blobs[1].centre_px.x;
+        const auto& image_right = first_right ? blobs[0] : blobs[1];
+        const auto& image_left = first_right ? blobs[1] : blobs[0];
+        init_part(kLeft, (faces_camera ? image_right : image_left).p_camera,
+                  (faces_camera ? image_right : image_left).depth_measured);
+        init_part(kRight, (faces_camera ? image_left : image_right).p_camera,
+                  (faces_camera ? image_left : image_right).depth_measured);
+      } else {
+        const bool image_right = blobs[0].centre_px.x > face_px.x();
+        init_part(image_right == faces_camera ? kLeft : kRight, blobs[0].p_camera,
+                  blobs[0].depth_measured);
+      }
+    } else {
+      // One hand lost: the largest blob not claimed by the other hand.
+      init_part(left_lost ? kLeft : kRight, blobs[0].p_camera, blobs[0].depth_measured);
+    }
+  };
+
+  // Full detection: person, face (Algorithm 1), skin model, hands.
+  const auto full_detection = [&]() {
+    ++summary_.full_detections;
+    state.detection_ran = true;
+    cv::Mat coarse;
+    detect::StereoCamera coarse_camera;
+    m.depth.Coarse(&coarse, &coarse_camera);
+    const std::vector<detect::PersonRegion> people =
+        detect::SegmentPersons(coarse, coarse_camera, camera_, options_.person);
+    state.person_candidates = static_cast<int>(people.size());
+    if (people.empty()) return;
+    cv::cvtColor(input.left, m.gray, cv::COLOR_BGR2GRAY);
+    std::optional<detect::FaceDetection> chosen_face;
+    const detect::PersonRegion* chosen = nullptr;
+    for (std::size_t i = 0; i < people.size() && i < 3; ++i) {
+      const auto face = m.face.Detect(m.gray, people[i], camera_);
+      if (!face) continue;
+      if (face->source == detect::FaceSource::kViolaJones) {
+        chosen_face = face;
+        chosen = &people[i];
+        break;
+      }
+      if (!chosen_face) {
+        chosen_face = face;
+        chosen = &people[i];
+      }
+    }
+    if (!chosen_face) return;
+    auto skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin);
+    if (!skin) return;
+    if (chosen_face->source == detect::FaceSource::kViolaJones) {
+      ++summary_.face_viola_jones;
+    } else {
+      ++summary_.face_fallback;
+    }
+    m.skin = std::move(skin);
+    // Face in 3D: centre of the box, median depth of its central half.
+    const cv::Rect& fb = chosen_face->box;
+    const cv::Rect inner(fb.x + fb.width / 4, fb.y + fb.height / 4, fb.width / 2, fb.height / 2);
+    cv::Mat z;
+    const cv::Rect zr = m.depth.Roi(inner, chosen->depth_m - 0.6, chosen->depth_m + 0.6, &z);
+    std::vector<float> values;
+    for (int r = 0; r < zr.height; ++r) {
+      for (int c = 0; c < zr.width; ++c) {
+        if (std::isfinite(z.at<float>(r, c))) values.push_back(z.at<float>(r, c));
+      }
+    }
+    double face_z = chosen->depth_m;
+    const bool measured = values.size() >= 8;
+    if (measured) {
+      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+      face_z = values[values.size() / 2];
+    }
+    const Eigen::Vector3d p_face =
+        camera_.Backproject(fb.x + 0.5 * fb.width, fb.y + 0.5 * fb.height, face_z);
+    if (!m.parts[kHead].tracked) init_part(kHead, p_face, measured);
+    m.have_person = true;
+    m.person_box = chosen->box;
+    m.person_depth_m = chosen->depth_m;
+    m.face_px_at_detection = camera_.Project(m.parts[kHead].estimate);
+    // Shoulder breadth from the person mask at the shoulder row.
+    const auto& so = options_.shoulders;
+    m.shoulder_half_width_m = so.half_width_m;
+    const int row =
+        static_cast<int>(camera_.Project(p_face + Eigen::Vector3d(0, so.drop_m, 0)).y()) -
+        chosen->box.y;
+    if (row >= 0 && row < chosen->mask.rows) {
+      const int centre = std::clamp(static_cast<int>(fb.x + 0.5 * fb.width) - chosen->box.x, 0,
+                                    chosen->mask.cols - 1);
+      const auto* mr = chosen->mask.ptr<std::uint8_t>(row);
+      int a = centre, b = centre;
+      while (a > 0 && mr[a - 1]) --a;
+      while (b + 1 < chosen->mask.cols && mr[b + 1]) ++b;
+      if (mr[centre]) {
+        const double width_m = (b - a + 1) * chosen->depth_m / camera_.focal_px;
+        // Joint centres lie ~0.8 of the outer breadth apart (deltoids outside).
+        m.shoulder_half_width_m =
+            std::clamp(0.4 * width_m, so.min_half_width_m, so.max_half_width_m);
+      }
+    }
+    detect_hands();
+  };
+
+  if (!m.parts[kHead].tracked) {
+    for (auto& p : m.parts) p.tracked = false;
+    full_detection();
+  } else {
+    // Tracking: predict and weigh every tracked part, then repulsion, estimates, similarity.
+    std::array<int, 3> active{};
+    int n_active = 0;
+    for (int i = 0; i < 3; ++i) {
+      Part& part = m.parts[i];
+      if (!part.tracked) continue;
+      active[n_active++] = i;
+      part.predicted = part.filter.Predicted();
+      part.filter.Predict();
+      Observe(camera_, *m.skin, input.left, &m.depth, &part);
+      part.filter.Weigh(
+          [&](const Eigen::Vector3d& p) { return Likelihood(camera_, lo, part, p) + lo.floor; });
+    }
+    if (options_.repulsion.enabled) {
+      for (int a = 0; a < n_active; ++a) {
+        Part& pa = m.parts[active[a]];
+        for (int b = 0; b < n_active; ++b) {
+          if (a == b) continue;
+          const Part& pb = m.parts[active[b]];
+          const double r2 = pb.repulsion_m * pb.repulsion_m;
+          // Particles of a inside b's sphere and nearer b than a's own prediction: overlap.
+          summary_.removed_particles += pa.filter.Remove([&](const Eigen::Vector3d& p) {
+            const double db = (p - pb.predicted).squaredNorm();
+            return db < r2 && db < (p - pa.predicted).squaredNorm();
+          });
+        }
+      }
+    }
+    const auto& so = options_.similarity;
+    for (int k = 0; k < n_active; ++k) {
+      Part& part = m.parts[active[k]];
+      part.estimate = part.filter.Estimate();
+      part.confidence = Likelihood(camera_, lo, part, part.estimate);
+      const cv::Rect w = WindowOf(camera_, part.estimate, part.radius_m);
+      const double fill = Fill(part, w, m.skin->threshold());
+      const detect::ChromaHistogram histogram = m.skin->Histogram(input.left, w);
+      double similarity = 1.0;
+      if (part.has_previous) {
+        const double hi = std::max(fill, part.previous_fill);
+        const double size_ratio = hi > 0.0 ? std::min(fill, part.previous_fill) / hi : 0.0;
+        similarity = size_ratio * detect::Bhattacharyya(histogram, part.previous_histogram);
+      }
+      part.previous_fill = fill;
+      part.previous_histogram = histogram;
+      part.has_previous = true;
+      const bool failing = similarity < so.min_similarity || part.confidence < so.min_confidence;
+      part.failing = failing ? part.failing + 1 : 0;
+      if (part.failing >= so.failure_frames) {
+        part.tracked = false;
+        part.has_previous = false;
+        ++summary_.failures;
+        spdlog::debug("frame {}: part {} lost (similarity {:.2f}, confidence {:.2f})", input.frame,
+                      active[k], similarity, part.confidence);
+        continue;
+      }
+      part.filter.Resample(part.estimate);
+    }
+    if (!m.parts[kHead].tracked) {
+      full_detection();
+    } else if (!m.parts[kLeft].tracked || !m.parts[kRight].tracked) {
+      if (++m.frames_since_hand_detection >= options_.hand_redetect_interval) detect_hands();
+    }
+  }
+
+  // Output.
+  const auto fill_state = [&](int index, PartState* out) {
+    const Part& part = m.parts[index];
+    if (!part.tracked ||
+        (!part.detected_now && part.confidence < options_.similarity.min_confidence)) {
+      return;
+    }
+    out->status = part.detected_now ? PartStatus::kDetected : PartStatus::kTracked;
+    out->p_camera = part.estimate;
+    out->confidence = std::min(1.0, part.confidence);
+    ++summary_.observed_frames[index];
+  };
+  fill_state(kHead, &state.head);
+  fill_state(kLeft, &state.left_hand);
+  fill_state(kRight, &state.right_hand);
+  if (state.head.observed()) {
+    const auto& so = options_.shoulders;
+    const double side = options_.hands.person_faces_camera ? 1.0 : -1.0;
+    const Eigen::Vector3d centre =
+        state.head.p_camera + Eigen::Vector3d(0.0, so.drop_m, so.depth_offset_m);
+    state.left_shoulder = centre + Eigen::Vector3d(side * m.shoulder_half_width_m, 0.0, 0.0);
+    state.right_shoulder = centre - Eigen::Vector3d(side * m.shoulder_half_width_m, 0.0, 0.0);
+    const Eigen::Vector2d shift = camera_.Project(state.head.p_camera) - m.face_px_at_detection;
+    state.person_box =
+        m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
+  }
+  return state;
+}
+
+}  // namespace pointing::track

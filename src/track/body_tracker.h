@@ -1,0 +1,166 @@
+// BodyTracker (paper section 3): automatic face and hand detection to (re)start, then three 3D
+// particle filters (head, left hand, right hand) with repulsion, a similarity check that sends a
+// failing part back to detection, and shoulders estimated from the face and the person region.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "dataset/types.h"
+#include "detect/camera.h"
+#include "detect/depth.h"
+#include "detect/face.h"
+#include "detect/hands.h"
+#include "detect/person.h"
+#include "detect/skin.h"
+#include "track/particle_filter.h"
+
+namespace pointing::track {
+
+/// One frame in: rectified left/right (stereo) or colour + registered depth (RGB-D).
+struct FrameInput {
+  std::int64_t frame = 0;
+  double time_s = 0.0;
+  cv::Mat left;      ///< CV_8UC3 BGR, rectified
+  cv::Mat right;     ///< rectified right image (CV_8UC3 or CV_8UC1); empty for RGB-D
+  cv::Mat depth_mm;  ///< RGB-D only: CV_16UC1 millimetres registered to `left`, 0 = unknown
+};
+
+struct LikelihoodOptions {
+  /// Each particle is scored on a grid x grid sample of the window it projects to.
+  int grid = 6;
+  /// Window half-sizes: the part's radius at the particle's depth, metres.
+  double face_radius_m = 0.07;
+  double hand_radius_m = 0.045;
+  /// Depth consistency: Gaussian of (measured - particle depth), sigma in metres.
+  double depth_sigma_m = 0.05;
+  /// Factor of a skin sample whose depth is unknown (textureless skin, NaN, 0).
+  double missing_depth_factor = 0.3;
+  /// Floor added to every likelihood so that a filter never degenerates to all-zero weights.
+  double floor = 1e-4;
+};
+
+struct RepulsionOptions {
+  bool enabled = true;
+  /// Exclusion radius around each part's predicted position, metres: particles of one tracker
+  /// inside another's sphere lie in the overlap and are removed (paper, after Hayashi et al.).
+  double face_radius_m = 0.10;
+  double hand_radius_m = 0.06;
+};
+
+struct SimilarityOptions {
+  /// Similarity = (size ratio of the skin area in the part's window, adjacent frames) x
+  /// (Bhattacharyya coefficient of the window's colour distributions). Below -> failure.
+  double min_similarity = 0.35;
+  /// A part whose likelihood at the estimate is below this is lost too.
+  double min_confidence = 0.12;
+  /// Consecutive failing frames before the part is given up and re-detected.
+  int failure_frames = 2;
+};
+
+struct ShoulderOptions {
+  /// Shoulder joint centres below the face centre (metres, along the image's down axis).
+  double drop_m = 0.24;
+  /// Half the distance between the shoulder joint centres when the person region does not give
+  /// it, metres (biacromial breadth ~0.39 m).
+  double half_width_m = 0.18;
+  double min_half_width_m = 0.14;
+  double max_half_width_m = 0.23;
+  /// Joint centres lie behind the visible face surface, metres.
+  double depth_offset_m = 0.08;
+};
+
+struct BodyTrackerOptions {
+  detect::DepthOptions depth;
+  detect::PersonSegmenterOptions person;
+  detect::FaceDetectorOptions face;
+  detect::SkinModelOptions skin;
+  detect::HandDetectorOptions hands;
+  ParticleFilterOptions face_filter;
+  ParticleFilterOptions hand_filter;
+  LikelihoodOptions likelihood;
+  RepulsionOptions repulsion;
+  SimilarityOptions similarity;
+  ShoulderOptions shoulders;
+  /// While a hand is lost, hand detection runs every this many frames (1 = every frame).
+  int hand_redetect_interval = 1;
+  /// Seed of all three filters (each derives its own stream).
+  std::uint64_t seed = 1;
+};
+
+enum class PartStatus {
+  kNotObserved,  ///< no estimate this frame
+  kDetected,     ///< (re)started from detection this frame
+  kTracked,      ///< particle filter estimate
+};
+std::string_view ToString(PartStatus status);
+
+struct PartState {
+  PartStatus status = PartStatus::kNotObserved;
+  Eigen::Vector3d p_camera = Eigen::Vector3d::Zero();  ///< metres, left camera frame
+  double confidence = 0.0;                             ///< likelihood at the estimate, 0..1
+  bool observed() const { return status != PartStatus::kNotObserved; }
+};
+
+struct BodyState {
+  std::int64_t frame = 0;
+  double time_s = 0.0;
+  PartState head, left_hand, right_hand;
+  std::optional<Eigen::Vector3d> left_shoulder, right_shoulder;
+  std::optional<cv::Rect> person_box;  ///< full-resolution pixels
+  bool detection_ran = false;          ///< full (person + face) detection ran this frame
+  bool hand_detection_ran = false;
+  int person_candidates = 0;  ///< when detection ran
+};
+
+/// The tracker's output as a tracks.csv row (shoulders filled when estimated).
+dataset::TrackRow ToTrackRow(const BodyState& state);
+
+struct BodyTrackerSummary {
+  std::int64_t frames = 0;
+  std::int64_t full_detections = 0;
+  std::int64_t hand_detections = 0;
+  std::int64_t face_viola_jones = 0;              ///< detections where the cascade found the face
+  std::int64_t face_fallback = 0;                 ///< Algorithm 1's N = 0 rule
+  std::int64_t failures = 0;                      ///< parts given up by the similarity check
+  std::int64_t removed_particles = 0;             ///< by repulsion
+  std::array<std::int64_t, 3> observed_frames{};  ///< head, left hand, right hand
+  std::string BriefReport() const;
+};
+
+class BodyTracker {
+ public:
+  /// @throws std::invalid_argument on invalid options or camera; pointing::FileError if the
+  /// face cascade cannot be loaded.
+  BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOptions& options = {});
+  ~BodyTracker();
+
+  /// Processes one frame. Per-frame failures (no person, lost parts, missing depth) are
+  /// reported in the state, never thrown.
+  /// @throws std::invalid_argument if the images do not match the camera.
+  BodyState Process(const FrameInput& input);
+
+  /// Forgets every track; the next frame starts with detection.
+  void Reset();
+
+  const BodyTrackerSummary& summary() const { return summary_; }
+  const BodyTrackerOptions& options() const { return options_; }
+  const detect::StereoCamera& camera() const { return camera_; }
+  /// The skin model in use (std::nullopt before the first face).
+  const std::optional<detect::SkinModel>& skin_model() const;
+
+ private:
+  struct Impl;
+  detect::StereoCamera camera_;
+  BodyTrackerOptions options_;
+  BodyTrackerSummary summary_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pointing::track

@@ -1,0 +1,207 @@
+#include "track/body_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "synthetic_scene.h"
+
+namespace pointing::track {
+namespace {
+
+using testing::FacePhoto;
+using testing::MakeFrame;
+using testing::Pose;
+
+detect::StereoCamera Camera640() { return {800.0, 319.5, 239.5, 0.09, 640, 480}; }
+
+FrameInput Input(const testing::SceneFrame& f, std::int64_t frame) {
+  FrameInput in;
+  in.frame = frame;
+  in.time_s = frame / 30.0;
+  in.left = f.left;
+  in.right = f.right;
+  return in;
+}
+
+Pose Resting() {
+  Pose pose;
+  pose.head = Eigen::Vector3d(0.0, -0.3, 2.5);
+  pose.left_hand = Eigen::Vector3d(0.28, 0.30, 2.35);
+  pose.right_hand = Eigen::Vector3d(-0.28, 0.30, 2.35);
+  return pose;
+}
+
+double Error(const PartState& part, const std::optional<Eigen::Vector3d>& truth) {
+  if (!part.observed() || !truth) return std::numeric_limits<double>::infinity();
+  return (part.p_camera - *truth).norm();
+}
+
+class BodyTrackerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    photo_ = testing::LoadFacePhoto();
+    ASSERT_FALSE(photo_.face.empty()) << "data/faces/astronaut.png missing";
+  }
+  FacePhoto photo_;
+};
+
+TEST_F(BodyTrackerTest, DetectsThenTracksAStandingPerson) {
+  BodyTracker tracker(Camera640());
+  for (int i = 0; i < 15; ++i) {
+    const auto frame = MakeFrame(Camera640(), photo_, Resting(), i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    ASSERT_TRUE(state.head.observed()) << "frame " << i;
+    EXPECT_EQ(state.head.status, i == 0 ? PartStatus::kDetected : PartStatus::kTracked);
+    EXPECT_LT(Error(state.head, frame.truth.head), 0.05) << "frame " << i;
+    EXPECT_LT(Error(state.left_hand, frame.truth.left_hand), 0.05) << "frame " << i;
+    EXPECT_LT(Error(state.right_hand, frame.truth.right_hand), 0.05) << "frame " << i;
+    ASSERT_TRUE(state.left_shoulder && state.right_shoulder);
+    // Facing the camera: the left shoulder is on +x, below the face.
+    EXPECT_GT(state.left_shoulder->x(), state.head.p_camera.x());
+    EXPECT_LT(state.right_shoulder->x(), state.head.p_camera.x());
+    EXPECT_GT(state.left_shoulder->y(), state.head.p_camera.y());
+  }
+  EXPECT_EQ(tracker.summary().full_detections, 1);
+  EXPECT_EQ(tracker.summary().face_viola_jones, 1);
+}
+
+TEST_F(BodyTrackerTest, HandsCrossingInDepthKeepTheirSides) {
+  BodyTracker tracker(Camera640());
+  const int n = 40;
+  int worst_frame = -1, both_observed = 0;
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    // The left hand sweeps from +x to -x 0.15 m in front of the right hand, which sweeps back.
+    const double s = std::clamp((i - 5) / 25.0, 0.0, 1.0);
+    Pose pose = Resting();
+    pose.left_hand = Eigen::Vector3d(0.28 - 0.56 * s, 0.15, 2.2);
+    pose.right_hand = Eigen::Vector3d(-0.28 + 0.56 * s, 0.18, 2.35);
+    const auto frame = MakeFrame(Camera640(), photo_, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    // A hand fully hidden behind the other may be "not observed"; an observed hand must be
+    // the right one (a swap would put it ~0.3 m off once the hands are apart again).
+    double e = 0.0;
+    if (state.left_hand.observed()) e = std::max(e, Error(state.left_hand, frame.truth.left_hand));
+    if (state.right_hand.observed())
+      e = std::max(e, Error(state.right_hand, frame.truth.right_hand));
+    both_observed += state.left_hand.observed() && state.right_hand.observed();
+    if (e > worst) worst = e, worst_frame = i;
+    if (std::getenv("POINTING_TEST_VERBOSE")) {
+      std::printf("%d L %s %.3f (c %.2f) R %s %.3f (c %.2f)\n", i,
+                  ToString(state.left_hand.status).data(),
+                  Error(state.left_hand, frame.truth.left_hand), state.left_hand.confidence,
+                  ToString(state.right_hand.status).data(),
+                  Error(state.right_hand, frame.truth.right_hand), state.right_hand.confidence);
+    }
+  }
+  EXPECT_LT(worst, 0.08) << "worst frame " << worst_frame;
+  EXPECT_GE(both_observed, n - 4);
+}
+
+TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
+  BodyTracker tracker(Camera640());
+  int returned_at = -1, recovered_at = -1;
+  for (int i = 0; i < 45; ++i) {
+    Pose pose = Resting();
+    const bool out = i >= 10 && i < 20;
+    if (out) pose.right_hand.reset();  // out of the view
+    const auto frame = MakeFrame(Camera640(), photo_, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    EXPECT_TRUE(state.head.observed());
+    if (out && i >= 12) {
+      EXPECT_FALSE(state.right_hand.observed()) << "frame " << i;
+    }
+    if (i == 20) returned_at = i;
+    if (returned_at >= 0 && recovered_at < 0 &&
+        Error(state.right_hand, frame.truth.right_hand) < 0.05) {
+      recovered_at = i;
+    }
+    EXPECT_LT(Error(state.left_hand, frame.truth.left_hand), 0.05) << "frame " << i;
+  }
+  ASSERT_GE(recovered_at, 0);
+  EXPECT_LE(recovered_at - returned_at, 10);
+}
+
+TEST_F(BodyTrackerTest, RgbdDepthImageGivesTheSameTracks) {
+  BodyTracker tracker(Camera640());
+  for (int i = 0; i < 5; ++i) {
+    const auto frame = MakeFrame(Camera640(), photo_, Resting(), i + 1);
+    // Depth image of the painted layers: rendered by a stereo-free route, the skin/face/torso
+    // depths.
+    cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
+    auto paint = [&](const Eigen::Vector3d& c, double w, double h) {
+      const Eigen::Vector2d uv = Camera640().Project(c);
+      const int pw = static_cast<int>(800 * w / c.z()), ph = static_cast<int>(800 * h / c.z());
+      const cv::Rect r(static_cast<int>(uv.x() - pw / 2.0), static_cast<int>(uv.y() - ph / 2.0), pw,
+                       ph);
+      depth_mm(r & cv::Rect(0, 0, 640, 480)).setTo(static_cast<int>(std::lround(1000 * c.z())));
+    };
+    const Pose& t = frame.truth;
+    paint(Eigen::Vector3d(t.head.x(), t.head.y() + 0.7,
+                          testing::SnapDepth(Camera640(), t.head.z() + 0.1)),
+          0.46, 1.2);
+    paint(t.head, 0.24, 0.24);
+    paint(*t.left_hand, 0.08, 0.10);
+    paint(*t.right_hand, 0.08, 0.10);
+    FrameInput in;
+    in.frame = i;
+    in.left = frame.left;
+    in.depth_mm = depth_mm;
+    const BodyState state = tracker.Process(in);
+    EXPECT_LT(Error(state.head, t.head), 0.05);
+    EXPECT_LT(Error(state.left_hand, t.left_hand), 0.05);
+    EXPECT_LT(Error(state.right_hand, t.right_hand), 0.05);
+  }
+}
+
+TEST_F(BodyTrackerTest, NoPersonMissingDepthAndNoiseGiveNotObserved) {
+  BodyTracker tracker(Camera640());
+  cv::Mat grey(480, 640, CV_8UC3, cv::Scalar(100, 100, 100));
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG(3).fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::Mat zeros(480, 640, CV_16UC1, cv::Scalar(0));
+  FrameInput a;
+  a.left = grey, a.right = grey;
+  FrameInput b;
+  b.left = noise, b.right = noise.clone();
+  FrameInput c;
+  c.left = noise, c.depth_mm = zeros;
+  for (const FrameInput* in : {&a, &b, &c}) {
+    const BodyState state = tracker.Process(*in);
+    EXPECT_FALSE(state.head.observed());
+    EXPECT_FALSE(state.left_hand.observed());
+    EXPECT_FALSE(state.right_hand.observed());
+    EXPECT_TRUE(state.detection_ran);
+  }
+  // A person appearing afterwards is found.
+  const auto frame = MakeFrame(Camera640(), photo_, Resting());
+  EXPECT_TRUE(tracker.Process(Input(frame, 10)).head.observed());
+}
+
+TEST_F(BodyTrackerTest, WrongImageSizeIsAContractError) {
+  BodyTracker tracker(Camera640());
+  FrameInput in;
+  in.left = cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(0));
+  in.right = in.left;
+  EXPECT_THROW(tracker.Process(in), std::invalid_argument);
+}
+
+TEST(ToTrackRow, NotObservedPartsAreEmpty) {
+  BodyState state;
+  state.frame = 7;
+  state.time_s = 0.7;
+  state.head.status = PartStatus::kTracked;
+  state.head.p_camera = Eigen::Vector3d(0.1, -0.3, 2.5);
+  const dataset::TrackRow row = ToTrackRow(state);
+  EXPECT_EQ(row.frame, 7);
+  ASSERT_TRUE(row.head.has_value());
+  EXPECT_EQ(*row.head, state.head.p_camera);
+  EXPECT_FALSE(row.left_hand.has_value());
+  EXPECT_FALSE(row.right_hand.has_value());
+}
+
+}  // namespace
+}  // namespace pointing::track
