@@ -1,0 +1,112 @@
+#include "sim/noise.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pointing::sim {
+
+TrackingNoise::TrackingNoise(const TrackingNoiseOptions& options, const StereoCameraModel& camera,
+                             const Subject& subject, std::uint64_t seed)
+    : options_(options), camera_(camera), rng_(seed) {
+  // Blob offsets belong to the person (sleeve length, neck): drawn from the subject, not the take.
+  Rng subject_rng(DeriveSeed(subject.seed, {0x424c4f42ULL /*BLOB*/}));
+  hand_blob_offset_m_ = subject_rng.Uniform(0.0, options.max_hand_blob_offset_m);
+  face_blob_offset_m_ = subject_rng.Uniform(0.0, options.max_face_blob_offset_m);
+  for (auto& b : joint_bias_) {
+    b = Eigen::Vector3d(rng_.Normal(0, options.joint_bias_sigma_m),
+                        rng_.Normal(0, options.joint_bias_sigma_m),
+                        rng_.Normal(0, options.joint_bias_sigma_m));
+  }
+}
+
+std::optional<Eigen::Vector3d> TrackingNoise::ObservePart(PartState& state,
+                                                          const Eigen::Vector3d& p,
+                                                          const Eigen::Vector2d& push_px,
+                                                          double pull_disparity, double sigma_gain,
+                                                          double dt, double time_s) {
+  // The slow part: AR(1) with the given time constant, stationary variance slow_fraction * sigma^2.
+  const double rho = dt > 0 ? std::exp(-dt / options_.correlation_time_s) : 0.0;
+  const double slow_sd = std::sqrt(options_.slow_fraction);
+  const double white_sd = std::sqrt(1.0 - options_.slow_fraction);
+  const double innovation = std::sqrt(std::max(0.0, 1.0 - rho * rho));
+  const Eigen::Vector3d sigma(options_.lateral_sigma_px, options_.lateral_sigma_px,
+                              options_.disparity_sigma_px * sigma_gain);
+  for (int i = 0; i < 3; ++i) {
+    state.slow[i] = rho * state.slow[i] + innovation * rng_.Normal(0, slow_sd * sigma[i]);
+  }
+  Eigen::Vector3d white;
+  for (int i = 0; i < 3; ++i) white[i] = rng_.Normal(0, white_sd * sigma[i]);
+  // Drop-outs: a Poisson process of tracking losses.
+  if (time_s >= state.dropout_until_s &&
+      rng_.Bernoulli(1.0 - std::exp(-options_.dropout_rate_hz * std::max(dt, 1e-3)))) {
+    state.dropout_until_s = time_s + rng_.Uniform(options_.min_dropout_s, options_.max_dropout_s);
+  }
+  if (time_s < state.dropout_until_s) return std::nullopt;
+  if (p.z() < 0.3) return std::nullopt;
+  const Eigen::Vector2d uv = camera_.Project(p) + push_px;
+  if (!camera_.InImage(uv, options_.image_margin_px)) return std::nullopt;
+  const double d = camera_.Disparity(p.z()) + pull_disparity + state.slow[2] + white[2];
+  if (d < 0.5) return std::nullopt;
+  const double u = uv.x() + state.slow[0] + white[0];
+  const double v = uv.y() + state.slow[1] + white[1];
+  const double z = camera_.focal_px * camera_.baseline_m / d;
+  return Eigen::Vector3d((u - camera_.cx_px) * z / camera_.focal_px,
+                         (v - camera_.cy_px) * z / camera_.focal_px, z);
+}
+
+Eigen::Vector3d TrackingNoise::NoisyJoint(const Eigen::Vector3d& p, int index) {
+  const double s = options_.joint_sigma_m;
+  return p + joint_bias_[index] +
+         Eigen::Vector3d(rng_.Normal(0, s), rng_.Normal(0, s), rng_.Normal(0, s));
+}
+
+TrackedParts TrackingNoise::Observe(const BodyPose& pose, double time_s) {
+  const double dt = last_time_s_ < 0 ? 0.0 : time_s - last_time_s_;
+  last_time_s_ = time_s;
+  // What the blobs' centroids are before tracking noise.
+  const Eigen::Vector3d face = pose.face + face_blob_offset_m_ * (-pose.R_head.col(1));
+  auto hand_blob = [&](const ArmPose& arm) {
+    return Eigen::Vector3d(arm.hand + hand_blob_offset_m_ * (arm.wrist - arm.hand).normalized());
+  };
+  const Eigen::Vector3d hands[2] = {hand_blob(pose.left), hand_blob(pose.right)};
+  // Face-hand overlap in the image.
+  const double f = camera_.focal_px;
+  const Eigen::Vector2d face_uv =
+      face.z() > 0.3 ? camera_.Project(face) : Eigen::Vector2d(-1e9, -1e9);
+  const double face_r = face.z() > 0.3 ? f * options_.face_radius_m / face.z() : 0.0;
+  Eigen::Vector2d face_push = Eigen::Vector2d::Zero();
+  double face_pull = 0.0, face_gain = 1.0;
+  Eigen::Vector2d hand_push[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  double hand_pull[2] = {0, 0}, hand_gain[2] = {1, 1};
+  for (int k = 0; k < 2; ++k) {
+    if (hands[k].z() < 0.3 || face.z() < 0.3) continue;
+    const Eigen::Vector2d uv = camera_.Project(hands[k]);
+    const double hand_r = f * options_.hand_radius_m / hands[k].z();
+    const Eigen::Vector2d delta = uv - face_uv;
+    const double overlap = std::clamp(1.0 - delta.norm() / (face_r + hand_r), 0.0, 1.0);
+    if (overlap <= 0) continue;
+    const Eigen::Vector2d away =
+        delta.norm() > 1e-6 ? Eigen::Vector2d(delta.normalized()) : Eigen::Vector2d(0, 1);
+    const double push = options_.repulsion_fraction * overlap * hand_r;
+    hand_push[k] += push * away;
+    face_push -= push * away;
+    const double dd = camera_.Disparity(face.z()) - camera_.Disparity(hands[k].z());
+    hand_pull[k] += options_.merge_depth_pull * overlap * dd;
+    face_pull -= 0.5 * options_.merge_depth_pull * overlap * dd;
+    hand_gain[k] = 1.0 + options_.merge_noise_gain * overlap;
+    face_gain = std::max(face_gain, 1.0 + options_.merge_noise_gain * overlap);
+  }
+  TrackedParts out;
+  out.head = ObservePart(parts_[0], face, face_push, face_pull, face_gain, dt, time_s);
+  out.left_hand =
+      ObservePart(parts_[1], hands[0], hand_push[0], hand_pull[0], hand_gain[0], dt, time_s);
+  out.right_hand =
+      ObservePart(parts_[2], hands[1], hand_push[1], hand_pull[1], hand_gain[1], dt, time_s);
+  out.left_shoulder = NoisyJoint(pose.left.shoulder, 0);
+  out.right_shoulder = NoisyJoint(pose.right.shoulder, 1);
+  out.left_elbow = NoisyJoint(pose.left.elbow, 2);
+  out.right_elbow = NoisyJoint(pose.right.elbow, 3);
+  return out;
+}
+
+}  // namespace pointing::sim

@@ -1,0 +1,79 @@
+// What a stereo face/hand tracker reports instead of the truth, at the camera's resolution.
+//
+// The model is physical, in the image: each part's image position gets ~1 px of jitter and its
+// disparity 0.25-0.5 px, so depth error grows as z^2 sigma_d / (f b); the errors are partly
+// white and partly slow (a particle filter smooths); parts drop out now and then and leave the
+// image; the skin blob of a hand includes the wrist and that of the face the neck; and when a
+// hand covers the face in the image (pointing near 80-100 deg) the two blobs merge: stereo
+// matching mixes their depths and the trackers' repulsion pushes the estimates apart.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "dataset/types.h"
+#include "sim/person.h"
+#include "sim/random.h"
+#include "sim/world.h"
+
+namespace pointing::sim {
+
+struct TrackingNoiseOptions {
+  double disparity_sigma_px = 0.4;  ///< issue 3: 0.25-0.5 px sub-pixel stereo matching error
+  double lateral_sigma_px = 1.0;    ///< issue 3: about a pixel of image jitter
+  double slow_fraction = 0.6;       ///< share of the variance that is slow (filter lag/drift)
+  double correlation_time_s = 0.3;  ///< time constant of the slow part, seconds
+  double dropout_rate_hz = 0.05;    ///< per part: tracking lost this often ...
+  double min_dropout_s = 0.1;       ///< ... for this long
+  double max_dropout_s = 0.8;
+  double image_margin_px = 2.0;  ///< a part this close to the border is not observed
+  double face_radius_m = 0.085;  ///< image disc of the face blob (half the face height)
+  double hand_radius_m = 0.055;  ///< image disc of a hand blob
+  /// Merged blobs: fraction of the disparity difference taken over at full overlap (a
+  /// matching window that straddles hand and face finds a disparity between the two).
+  double merge_depth_pull = 0.5;
+  double merge_noise_gain = 2.0;    ///< disparity sigma multiplied by (1 + gain * overlap)
+  double repulsion_fraction = 0.5;  ///< estimates pushed apart by this fraction of the hand radius
+  double max_hand_blob_offset_m = 0.04;  ///< per subject: hand blob centroid towards the wrist
+  double max_face_blob_offset_m = 0.03;  ///< per subject: face blob centroid towards the neck
+  double joint_sigma_m = 0.03;           ///< --joints: skeleton-tracker joint noise per axis
+  double joint_bias_sigma_m = 0.02;      ///< --joints: per-take joint bias per axis
+};
+
+/// Observed positions for one frame (nullopt = not observed).
+struct TrackedParts {
+  dataset::OptionalPoint head, left_hand, right_hand;
+  dataset::OptionalPoint left_shoulder, right_shoulder, left_elbow, right_elbow;
+};
+
+/// Per-take tracker noise. Owns its generator; frames must be fed in time order.
+class TrackingNoise {
+ public:
+  TrackingNoise(const TrackingNoiseOptions& options, const StereoCameraModel& camera,
+                const Subject& subject, std::uint64_t seed);
+  /// The tracker's output for the true pose at time_s.
+  TrackedParts Observe(const BodyPose& pose, double time_s);
+
+ private:
+  struct PartState {
+    Eigen::Vector3d slow = Eigen::Vector3d::Zero();  // (u px, v px, d px)
+    double dropout_until_s = -1;
+  };
+  std::optional<Eigen::Vector3d> ObservePart(PartState& state, const Eigen::Vector3d& p_camera,
+                                             const Eigen::Vector2d& push_px, double pull_disparity,
+                                             double sigma_gain, double dt, double time_s);
+  Eigen::Vector3d NoisyJoint(const Eigen::Vector3d& p, int index);
+
+  TrackingNoiseOptions options_;
+  StereoCameraModel camera_;
+  Rng rng_;
+  std::array<PartState, 3> parts_;  // head, left hand, right hand
+  double hand_blob_offset_m_ = 0;
+  double face_blob_offset_m_ = 0;
+  std::array<Eigen::Vector3d, 4> joint_bias_;
+  double last_time_s_ = -1;
+};
+
+}  // namespace pointing::sim
