@@ -1,0 +1,78 @@
+#include "pipeline/cascade_provider.h"
+
+#include "common/check.h"
+#include "hmm/cascade.h"
+#include "hmm/model_io.h"
+
+namespace pointing::pipeline {
+
+namespace {
+
+dataset::Phase ToDataset(hmm::Phase p) {
+  switch (p) {
+    case hmm::Phase::kMoveTo:
+      return dataset::Phase::kMoveTo;
+    case hmm::Phase::kPointTo:
+      return dataset::Phase::kPointTo;
+    case hmm::Phase::kNonGesture:
+      break;
+  }
+  return dataset::Phase::kNonGesture;
+}
+
+dataset::Hand ToDataset(hmm::Hand h) {
+  if (h == hmm::Hand::kLeft) return dataset::Hand::kLeft;
+  if (h == hmm::Hand::kRight) return dataset::Hand::kRight;
+  return dataset::Hand::kNone;
+}
+
+std::unique_ptr<hmm::Cascade> Load(const std::filesystem::path& dir,
+                                   const hmm::CascadeOptions& options) {
+  auto stage1 = std::make_shared<const hmm::HemisphereModel>(
+      hmm::LoadHemisphereModel(dir / hmm::kHemisphereFile));
+  auto stage2 =
+      std::make_shared<const hmm::SpottingModel>(hmm::LoadSpottingModel(dir / hmm::kSpottingFile));
+  return std::make_unique<hmm::Cascade>(std::move(stage1), std::move(stage2), options);
+}
+
+}  // namespace
+
+CascadePhaseProvider::CascadePhaseProvider(const std::filesystem::path& models_dir)
+    : CascadePhaseProvider(models_dir, hmm::CascadeOptions{}) {}
+
+CascadePhaseProvider::CascadePhaseProvider(const std::filesystem::path& models_dir,
+                                           const hmm::CascadeOptions& options)
+    : cascade_(Load(models_dir, options)) {}
+
+CascadePhaseProvider::~CascadePhaseProvider() = default;
+
+PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
+  hmm::BodyFrame frame;
+  frame.time_s = row.time_s;
+  frame.head_camera = row.head;
+  frame.left_hand_camera = row.left_hand;
+  frame.right_hand_camera = row.right_hand;
+  frame.left_shoulder_camera = row.left_shoulder;
+  frame.right_shoulder_camera = row.right_shoulder;
+  frame.left_elbow_camera = row.left_elbow;
+  frame.right_elbow_camera = row.right_elbow;
+  const hmm::CascadeOutput out = cascade_->Process(frame);
+
+  PhaseEstimate e;
+  e.phase = ToDataset(out.phase);
+  e.pointing_hand = ToDataset(out.pointing_hand);
+  e.mapped_hand_camera = out.mapped_hand_camera;
+  e.mapped_hand_posterior_camera = out.mapped_hand_posterior_camera;
+  if (out.body) {
+    e.shoulder_camera = out.body->shoulder_camera;
+    e.arm_length_m =
+        out.body->arm_length_m > 0.0 ? std::optional(out.body->arm_length_m) : std::nullopt;
+  }
+  if (out.log_likelihoods) {
+    e.log_likelihoods = std::array<double, 3>{(*out.log_likelihoods)[0], (*out.log_likelihoods)[1],
+                                              (*out.log_likelihoods)[2]};
+  }
+  return e;
+}
+
+}  // namespace pointing::pipeline

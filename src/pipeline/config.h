@@ -1,0 +1,34 @@
+// YAML configuration onto RecognizerOptions (the same structs, so each default lives in one
+// place). Keys, all optional (docs/events.md lists them with their defaults):
+//
+//   estimator: hmm                  # direction/estimators.h names
+//   fallback_estimator: head_hand   # "" = none
+//   estimators: {arm_length_m, estimate_shoulder, shoulder_offset_m: [x, y, z], min_ray_length_m}
+//   task: {angular_tolerance_deg, max_object_distance_m, max_floor_distance_m}
+//   events: {stable_s, stable_frames, cursor_in_move_to}
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "pipeline/recognizer.h"
+
+namespace pointing::pipeline {
+
+struct ConfigReadOptions {
+  /// Ignore top-level keys this loader does not know (other modules' sections of a shared
+  /// config file); nested unknown keys are always an error.
+  bool allow_other_sections = false;
+};
+
+/// Reads `path` over the defaults of `base`.
+/// @throws pointing::FileError naming the file and the key for an unreadable file, an unknown
+/// key, a value of the wrong type, or options that fail IsValid.
+RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
+                                        const RecognizerOptions& base = {},
+                                        const ConfigReadOptions& read = {});
+
+/// The options as YAML in the layout above (what `--print-config` shows).
+std::string ToYaml(const RecognizerOptions& options);
+
+}  // namespace pointing::pipeline

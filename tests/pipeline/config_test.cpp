@@ -1,0 +1,79 @@
+#include "pipeline/config.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/check.h"
+
+namespace pointing::pipeline {
+namespace {
+
+class ConfigFile : public ::testing::Test {
+ protected:
+  std::filesystem::path Write(const std::string& text) {
+    path_ = std::filesystem::temp_directory_path() /
+            ("pointing_config_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yml");
+    std::ofstream(path_) << text;
+    return path_;
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::filesystem::path path_;
+};
+
+TEST_F(ConfigFile, PrintedDefaultsReadBackUnchanged) {
+  RecognizerOptions o;
+  o.estimator = "projection";
+  o.task.angular_tolerance_deg = 7.5;
+  o.events.stable_frames = 4;
+  o.estimators.shoulder_offset_m = {0.2, 0.25, 0.1};
+  const RecognizerOptions back = LoadRecognizerOptions(Write(ToYaml(o)));
+  EXPECT_EQ(back.estimator, "projection");
+  EXPECT_EQ(back.fallback_estimator, "head_hand");
+  EXPECT_DOUBLE_EQ(back.task.angular_tolerance_deg, 7.5);
+  EXPECT_EQ(back.events.stable_frames, 4);
+  EXPECT_TRUE(back.estimators.shoulder_offset_m.isApprox(Eigen::Vector3d(0.2, 0.25, 0.1)));
+  EXPECT_EQ(ToYaml(back), ToYaml(o));
+}
+
+TEST_F(ConfigFile, PartialFileKeepsOtherDefaults) {
+  const auto o = LoadRecognizerOptions(Write("task: {angular_tolerance_deg: 3}\n"));
+  EXPECT_DOUBLE_EQ(o.task.angular_tolerance_deg, 3.0);
+  EXPECT_EQ(o.estimator, RecognizerOptions{}.estimator);
+  EXPECT_DOUBLE_EQ(o.events.stable_s, EventGeneratorOptions{}.stable_s);
+  EXPECT_EQ(LoadRecognizerOptions(Write("")).estimator, "hmm");
+}
+
+void ExpectKeyError(const std::filesystem::path& path, const std::string& key,
+                    const ConfigReadOptions& read = {}) {
+  try {
+    LoadRecognizerOptions(path, {}, read);
+    FAIL() << "no exception for " << key;
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.where(), key) << e.what();
+  }
+}
+
+TEST_F(ConfigFile, BadKeysAndValuesNameTheKey) {
+  ExpectKeyError(Write("task: {angular_tolerance: 3}\n"), "task.angular_tolerance");
+  ExpectKeyError(Write("events: {stable_frames: three}\n"), "events.stable_frames");
+  ExpectKeyError(Write("estimators: {shoulder_offset_m: [1, 2]}\n"),
+                 "estimators.shoulder_offset_m");
+  ExpectKeyError(Write("tracker: {particles: 100}\n"), "tracker");
+  ExpectKeyError(Write("estimator: finger\n"), "");  // IsValid: unknown estimator
+  ExpectKeyError(Write("events: {stable_frames: 0}\n"), "");
+  ExpectKeyError(Write("task: [1, 2\n"), "line 2");
+  ExpectKeyError("/nonexistent/config.yml", "");
+}
+
+TEST_F(ConfigFile, OtherSectionsCanBeAllowed) {
+  const auto o = LoadRecognizerOptions(Write("tracker: {particles: 100}\nestimator: head_hand\n"),
+                                       {}, {.allow_other_sections = true});
+  EXPECT_EQ(o.estimator, "head_hand");
+}
+
+}  // namespace
+}  // namespace pointing::pipeline
