@@ -124,7 +124,8 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
       if (d_arm.norm() > 1e-9) {
         const Eigen::Vector3d u = d_arm.normalized();
         f.true_azimuth_arm_deg = std::atan2(u.z(), u.x()) * 180.0 / std::numbers::pi;
-        f.true_elevation_arm_deg = std::acos(std::clamp(-u.y(), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+        f.true_elevation_arm_deg =
+            std::acos(std::clamp(-u.y(), -1.0, 1.0)) * 180.0 / std::numbers::pi;
       }
     }
 
@@ -133,7 +134,8 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
       if (label.task == Task::kTargetSelection) {
         f.selected_target = std::string();
         if (ray) {
-          const direction::TaskResolution resolved = direction::ResolveTask(*ray, scene, options.task);
+          const direction::TaskResolution resolved =
+              direction::ResolveTask(*ray, scene, options.task);
           if (const auto* target = resolved.target()) f.selected_target = target->id;
         }
       } else if (label.task == Task::kVirtualMouse && ray && label.target_point) {
@@ -161,7 +163,8 @@ std::vector<std::string> CheckDataset(const dataset::Dataset& dataset) {
   std::map<std::string, int> labelled_takes;
   for (const auto& take : dataset.takes) {
     if (!Labelled(take)) {
-      warnings.push_back("skipping " + take.dir.string() + ": no labels.csv (or no labelled frame)");
+      warnings.push_back("skipping " + take.dir.string() +
+                         ": no labels.csv (or no labelled frame)");
       continue;
     }
     ++labelled_takes[take.subject];
@@ -171,7 +174,8 @@ std::vector<std::string> CheckDataset(const dataset::Dataset& dataset) {
   for (const auto& [subject, n] : labelled_takes) {
     if (n == 1) {
       warnings.push_back("subject " + subject + " has a single labelled take (" +
-                         (dataset.root / subject).string() + "); its fold tests on that take alone");
+                         (dataset.root / subject).string() +
+                         "); its fold tests on that take alone");
     }
   }
   return warnings;
@@ -266,8 +270,8 @@ EvalSummary CrossValidate(const dataset::Dataset& dataset, const Trainer& train,
   summary.subjects = LabelledSubjects(dataset);
   POINTING_CHECK(summary.subjects.size() >= 2,
                  "leave-one-subject-out needs at least 2 subjects with labelled takes in " +
-                     dataset.root.string() + " (found " +
-                     std::to_string(summary.subjects.size()) + ")");
+                     dataset.root.string() + " (found " + std::to_string(summary.subjects.size()) +
+                     ")");
   const int n = static_cast<int>(summary.subjects.size());
   summary.folds.resize(n);
   ParallelFor(n, options.threads, [&](int i) {

@@ -69,12 +69,12 @@ struct FoldResult {
 /// What an evaluation run produced (the CLI prints BriefReport on stderr).
 struct EvalSummary {
   bool cross_validation = false;
-  std::vector<std::string> subjects;  ///< subjects with labelled takes, sorted
-  std::vector<FoldResult> folds;      ///< one per subject, in `subjects` order
-  Metrics overall;                    ///< over the records of every fold
+  std::vector<std::string> subjects;        ///< subjects with labelled takes, sorted
+  std::vector<FoldResult> folds;            ///< one per subject, in `subjects` order
+  Metrics overall;                          ///< over the records of every fold
   std::vector<DirectionBin> per_direction;  ///< over every fold
-  std::vector<std::string> warnings;  ///< what was skipped and why, naming the files
-  double seconds = 0;                 ///< wall time of the whole run
+  std::vector<std::string> warnings;        ///< what was skipped and why, naming the files
+  double seconds = 0;                       ///< wall time of the whole run
 
   std::string BriefReport() const;
 };

@@ -39,9 +39,12 @@ std::optional<double> Median(std::vector<double> values) {
 
 int ScaleIndex(dataset::Scale scale) {
   switch (scale) {
-    case dataset::Scale::kLarge: return 0;
-    case dataset::Scale::kSmall: return 1;
-    default: return -1;
+    case dataset::Scale::kLarge:
+      return 0;
+    case dataset::Scale::kSmall:
+      return 1;
+    default:
+      return -1;
   }
 }
 
@@ -201,8 +204,8 @@ std::vector<DirectionBin> PerDirection(std::span<const TakeRecord> takes, double
         const auto b = RayErrorEq10Deg(*f.rays[e], *f.label.target_point);
         if (!a || !b) continue;
         for (int axis = 0; axis < 2; ++axis) {
-          const int bin = std::clamp(static_cast<int>(std::lround(angles[axis] / bin_deg)), 0,
-                                     bins - 1);
+          const int bin =
+              std::clamp(static_cast<int>(std::lround(angles[axis] / bin_deg)), 0, bins - 1);
           angle[at(s, e, axis, bin)].Add(*a);
           eq10[at(s, e, axis, bin)].Add(*b);
         }

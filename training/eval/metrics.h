@@ -39,7 +39,7 @@ inline constexpr int kPhases = 3;  ///< non_gesture, move_to, point_to (dataset:
 struct FrameRecord {
   std::int64_t frame = 0;
   double time_s = 0.0;
-  dataset::LabelRow label;                              ///< the truth
+  dataset::LabelRow label;                             ///< the truth
   dataset::Phase phase = dataset::Phase::kNonGesture;  ///< the cascade's decision (eq. 6)
   bool carried = false;  ///< the cascade repeated its previous output (no head or hand)
   /// log p(O | lambda_C) per class (index = Phase), nullopt until the cascade's window is full.
@@ -140,7 +140,8 @@ struct DirectionBin {
 };
 
 /// Errors of labelled point_to frames binned by the true direction's azimuth and elevation in the
-/// arm frame (`bin_deg` wide bins centred on multiples of bin_deg, 0..180). Empty bins are left out.
+/// arm frame (`bin_deg` wide bins centred on multiples of bin_deg, 0..180). Empty bins are left
+/// out.
 std::vector<DirectionBin> PerDirection(std::span<const TakeRecord> takes, double bin_deg = 10.0);
 
 }  // namespace pointing::eval

@@ -117,11 +117,10 @@ void WriteFoldsCsv(const std::filesystem::path& path, const EvalSummary& summary
           << ',' << Csv(m.tsr_end_to_end) << ',' << m.tsr_frames << ','
           << Csv(d.at("large").at("default")) << ',' << Csv(d.at("small").at("default")) << ','
           << Csv(d.at("large").at("hmm")) << ',' << Csv(d.at("small").at("hmm")) << ','
-          << Csv(d.at("large").at("head_hand")) << ',' << Csv(d.at("small").at("head_hand"))
-          << ',' << Csv(m.cursor_error_cm) << ',' << m.cursor_frames << ','
-          << Csv(m.guidance_error_m) << ',' << m.guidance_frames << ',' << Csv(m.delay_s) << ','
-          << m.onsets << ',' << m.missed_onsets << ',' << Csv(f.train_s, 4) << ','
-          << Csv(f.test_s, 4) << '\n';
+          << Csv(d.at("large").at("head_hand")) << ',' << Csv(d.at("small").at("head_hand")) << ','
+          << Csv(m.cursor_error_cm) << ',' << m.cursor_frames << ',' << Csv(m.guidance_error_m)
+          << ',' << m.guidance_frames << ',' << Csv(m.delay_s) << ',' << m.onsets << ','
+          << m.missed_onsets << ',' << Csv(f.train_s, 4) << ',' << Csv(f.test_s, 4) << '\n';
     }
   });
 }
@@ -139,12 +138,13 @@ void WriteConfusionCsv(const std::filesystem::path& path, const Metrics& m) {
   });
 }
 
-void WritePerDirectionCsv(const std::filesystem::path& path, const std::vector<DirectionBin>& bins) {
+void WritePerDirectionCsv(const std::filesystem::path& path,
+                          const std::vector<DirectionBin>& bins) {
   WriteFileAtomically(path, [&](std::ostream& out) {
     out << "scale,estimator,axis,angle_deg,frames,error_deg,error_eq10_deg\n";
     for (const auto& b : bins) {
-      out << b.scale << ',' << b.estimator << ',' << b.axis << ',' << b.angle_deg << ','
-          << b.frames << ',' << Csv(b.error_deg) << ',' << Csv(b.error_eq10_deg) << '\n';
+      out << b.scale << ',' << b.estimator << ',' << b.axis << ',' << b.angle_deg << ',' << b.frames
+          << ',' << Csv(b.error_deg) << ',' << Csv(b.error_eq10_deg) << '\n';
     }
   });
 }
@@ -157,8 +157,8 @@ void WriteTraceCsv(const std::filesystem::path& path, const EvalSummary& summary
       for (const auto& take : fold.takes) {
         for (const auto& f : take.frames) {
           out << take.subject << ',' << take.take << ',' << take.session << ',' << f.frame << ','
-              << std::setprecision(9) << f.time_s << ',' << dataset::ToString(f.label.phase)
-              << ',' << dataset::ToString(f.phase) << ',' << (f.carried ? 1 : 0);
+              << std::setprecision(9) << f.time_s << ',' << dataset::ToString(f.label.phase) << ','
+              << dataset::ToString(f.phase) << ',' << (f.carried ? 1 : 0);
           for (int c = 0; c < kPhases; ++c) {
             out << ',';
             if (f.log_likelihoods) out << std::setprecision(7) << (*f.log_likelihoods)[c];
@@ -215,7 +215,9 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
   md << "\n## Direction error (mean angle, degrees; eq. 10 in brackets)\n\n"
         "| estimator | large | small | paper large | paper small |\n|---|---|---|---|---|\n";
   const std::map<std::string, std::pair<std::string, std::string>> paper = {
-      {"hmm", {"7.2", "18.7"}}, {"head_hand", {"14.6", "37.2"}}, {"shoulder_hand", {"24.6", "48.3"}}};
+      {"hmm", {"7.2", "18.7"}},
+      {"head_hand", {"14.6", "37.2"}},
+      {"shoulder_hand", {"24.6", "48.3"}}};
   std::vector<std::string> names(kEstimators.begin(), kEstimators.end());
   names.push_back("default");
   for (const auto& name : names) {
@@ -237,8 +239,8 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
     md << "| " << f.subject << " | " << f.metrics.frames << " | " << Pct(f.metrics.prr) << " | "
        << Pct(f.metrics.confusion[1][1]) << " | " << Pct(f.metrics.tsr) << " | "
        << Num(d.at("large").at("default"), 1) << " | " << Num(d.at("small").at("default"), 1)
-       << " | " << Num(f.metrics.delay_s) << " | " << Num(f.train_s, 1) << " | "
-       << Num(f.test_s, 1) << " |\n";
+       << " | " << Num(f.metrics.delay_s) << " | " << Num(f.train_s, 1) << " | " << Num(f.test_s, 1)
+       << " |\n";
   }
   md << "\n## Plots\n\n";
   if (plots.plots_drawn) {

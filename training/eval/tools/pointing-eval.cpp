@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
       "models folder (hemisphere.yml, spotting.yml): score these instead of cross-validating")(
       "default-estimator", po::value(&default_estimator)->default_value(options.default_estimator),
       "estimator reported as `default` and used for target selection, cursor and guidance")(
-      "threads", po::value(&options.threads)->default_value(options.threads),
-      "folds run at once")("no-plots", po::bool_switch(&no_plots), "do not run plots.py")(
+      "threads", po::value(&options.threads)->default_value(options.threads), "folds run at once")(
+      "no-plots", po::bool_switch(&no_plots), "do not run plots.py")(
       "quiet,q", po::bool_switch(&quiet), "warnings and errors only on stderr");
   try {
     po::variables_map vm;
@@ -60,9 +60,11 @@ int main(int argc, char** argv) {
                  dataset.Subjects().size(), data);
     pointing::eval::EvalSummary summary;
     if (models.empty()) {
-      summary = pointing::eval::CrossValidate(dataset, pointing::eval::MakeTrainer(options.training), options);
+      summary = pointing::eval::CrossValidate(
+          dataset, pointing::eval::MakeTrainer(options.training), options);
     } else {
-      summary = pointing::eval::ScoreModels(dataset, pointing::training::LoadModels(models), options);
+      summary =
+          pointing::eval::ScoreModels(dataset, pointing::training::LoadModels(models), options);
     }
     for (const auto& w : summary.warnings) spdlog::warn("{}", w);
     pointing::eval::ReportOptions report_options;
