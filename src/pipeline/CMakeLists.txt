@@ -1,13 +1,13 @@
-#The onboard process's event model, sinks and track-level recognizer.
+# The onboard process's event model, sinks and track-level recognizer.
 add_library(pointing_pipeline STATIC events.cpp sinks.cpp recognizer.cpp config.cpp)
-    add_library(pointing::pipeline ALIAS pointing_pipeline) target_include_directories(
-        pointing_pipeline PUBLIC ${PROJECT_SOURCE_DIR} / src)
-        target_link_libraries(pointing_pipeline PUBLIC pointing::direction pointing::dataset
-                                  nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE
-                                      pointing::common Boost::boost Threads::Threads yaml -
-                              cpp)
-#The cascade adapter, when src / hmm is part of the build(it is added before this folder).
-            if (TARGET pointing_hmm) target_sources(pointing_pipeline PRIVATE cascade_provider.cpp)
-                target_link_libraries(pointing_pipeline PUBLIC pointing::hmm)
-                    target_compile_definitions(pointing_pipeline PUBLIC POINTING_HAVE_CASCADE = 1)
-                        endif()
+add_library(pointing::pipeline ALIAS pointing_pipeline)
+target_include_directories(pointing_pipeline PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pointing_pipeline
+  PUBLIC pointing::direction pointing::dataset nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE pointing::common Boost::boost Threads::Threads yaml-cpp)
+# The cascade adapter, when src/hmm is part of the build (it is added before this folder).
+if(TARGET pointing_hmm)
+  target_sources(pointing_pipeline PRIVATE cascade_provider.cpp)
+  target_link_libraries(pointing_pipeline PUBLIC pointing::hmm)
+  target_compile_definitions(pointing_pipeline PUBLIC POINTING_HAVE_CASCADE=1)
+endif()
