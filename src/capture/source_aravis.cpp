@@ -212,10 +212,27 @@ class AravisCamera {
     Check(&error, "get region");
     const guint payload = arv_camera_get_payload(camera_, &error);
     Check(&error, "get payload size");
+    if (arv_camera_is_gv_device(camera_)) {
+      // Linux packet sockets see nothing on the loopback interface (fake GigE cameras, tests):
+      // use the standard UDP socket there.
+      ArvDevice* device = arv_camera_get_device(camera_);
+      GSocketAddress* address = arv_gv_device_get_device_address(ARV_GV_DEVICE(device));
+      if (address != nullptr && G_IS_INET_SOCKET_ADDRESS(address) &&
+          g_inet_address_get_is_loopback(
+              g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(address)))) {
+        arv_camera_gv_set_stream_options(camera_, ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+      }
+    }
     stream_ = arv_camera_create_stream(camera_, nullptr, nullptr, &error);
     if (stream_ == nullptr) {
       const std::string why = TakeError(&error);
       throw SourceError("aravis:" + id_ + ": cannot create stream (" + why + ")");
+    }
+    if (ARV_IS_GV_STREAM(stream_)) {
+      // A frame arrives as a burst of ~190 packets (512x512 Mono8); the default 208 KiB socket
+      // buffer overflows. Size it to the payload and ask for lost packets again.
+      g_object_set(stream_, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, "packet-resend",
+                   ARV_GV_STREAM_PACKET_RESEND_ALWAYS, nullptr);
     }
     for (int i = 0; i < options.buffers; ++i) {
       arv_stream_push_buffer(stream_, arv_buffer_new_allocate(payload));
@@ -311,13 +328,11 @@ class AravisSource final : public SourceBase {
                         std::to_string(pairer_.queued_left()) + " and right " +
                         std::to_string(pairer_.queued_right()) + " images waiting)");
       }
-      bool got = false;
       for (std::size_t i = 0; i < 2; ++i) {
         // Poll the camera with fewer queued images first, a few ms at a time.
         cv::Mat image;
         double t = 0;
         if (cameras_[i]->Pop(2000, &image, &t, &dropped_)) {
-          got = true;
           if (i == 0) {
             pairer_.PushLeft({std::move(image), t});
           } else {
@@ -328,7 +343,6 @@ class AravisSource final : public SourceBase {
                       ": unsupported pixel format (use Mono8, Bayer*8, RGB8 or BGR8)");
         }
       }
-      (void)got;
     }
   }
 
