@@ -10,5 +10,7 @@ add_executable(pointing-train pointing_train.cpp)
 target_link_libraries(pointing-train PRIVATE pointing::training Boost::program_options
   Boost::timer spdlog::spdlog)
 
-# pointing-eval (issue 7) goes here: add_executable(pointing-eval pointing_eval.cpp) linking
-# pointing::training.
+# pointing::eval and pointing-eval (issue 7) live in training/eval and reuse pointing::training.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval/CMakeLists.txt)
+  add_subdirectory(eval)
+endif()
