@@ -8,5 +8,5 @@ target_link_libraries(pointing_track PUBLIC pointing::detect pointing::dataset p
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/pointing-track.cpp)
   add_executable(pointing-track tools/pointing-track.cpp)
   target_link_libraries(pointing-track PRIVATE pointing::track pointing::capture pointing::dataset
-    Boost::program_options spdlog::spdlog)
+    Boost::program_options nlohmann_json::nlohmann_json spdlog::spdlog)
 endif()

@@ -1,0 +1,207 @@
+// pointing-track: runs the BodyTracker over a stereo source and writes what it produces as a
+// take's tracks.csv (with the estimated shoulders), so that the HMMs can be trained and scored on
+// real tracker output. With --truth it also prints the 3D errors against a truth tracks.csv as
+// JSON on stdout.
+//
+//   pointing-track --source recording:TAKE_DIR --out OUT_TAKE [--truth TAKE_DIR/tracks_gt.csv]
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "capture/calibration.h"
+#include "capture/stereo_source.h"
+#include "common/check.h"
+#include "dataset/io.h"
+#include "track/body_tracker.h"
+
+namespace po = boost::program_options;
+using pointing::dataset::TrackRow;
+
+namespace {
+
+struct Errors {
+  std::vector<double> values;
+  int truth_frames = 0;  ///< frames where the truth has the part
+  int observed = 0;      ///< ... and the tracker observed it
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * v.size())))];
+}
+
+nlohmann::json Report(const Errors& e) {
+  nlohmann::json j;
+  j["truth_frames"] = e.truth_frames;
+  j["observed_frames"] = e.observed;
+  j["median_m"] =
+      e.values.empty() ? nlohmann::json(nullptr) : nlohmann::json(Quantile(e.values, 0.5));
+  j["p90_m"] = e.values.empty() ? nlohmann::json(nullptr) : nlohmann::json(Quantile(e.values, 0.9));
+  return j;
+}
+
+int Run(int argc, char** argv) {
+  std::string source_uri, out_dir, calibration_path, truth_path, cascade;
+  std::int64_t max_frames = 0;
+  std::uint64_t seed = 1;
+  bool verbose = false;
+  po::options_description desc("pointing-track options");
+  desc.add_options()("help,h", "show this help")(
+      "source", po::value(&source_uri)->required(),
+      "stereo source URI (recording:TAKE_DIR, video:..., v4l2:..., aravis:..., rgbd:TAKE_DIR)")(
+      "out", po::value(&out_dir)->required(), "take folder to write tracks.csv into")(
+      "calibration", po::value(&calibration_path),
+      "calibration.yml (default: the one the source comes with)")(
+      "truth", po::value(&truth_path), "truth tracks.csv: print 3D errors as JSON on stdout")(
+      "frames", po::value(&max_frames), "stop after this many frames (0 = all)")(
+      "seed", po::value(&seed)->default_value(1), "seed of the particle filters")(
+      "cascade", po::value(&cascade), "Haar cascade file (default: Debian's opencv-data)")(
+      "verbose,v", po::bool_switch(&verbose), "debug logging on stderr");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-track"));
+  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+
+  pointing::capture::SourceOptions source_options;
+  source_options.realtime = false;  // offline dump: as fast as possible (?realtime=1 overrides)
+  auto source = pointing::capture::OpenSource(source_uri, source_options);
+  std::optional<pointing::capture::StereoCalibration> calibration;
+  if (!calibration_path.empty()) {
+    calibration = pointing::capture::LoadCalibration(calibration_path);
+  } else {
+    calibration = source->calibration();
+  }
+  if (!calibration) {
+    throw std::invalid_argument("source " + source_uri +
+                                " has no calibration.yml: give --calibration FILE");
+  }
+  const pointing::capture::Rectification rectification =
+      pointing::capture::ComputeRectification(*calibration);
+  pointing::detect::StereoCamera camera;
+  camera.focal_px = rectification.focal_px;
+  camera.cx = rectification.principal_point.x;
+  camera.cy = rectification.principal_point.y;
+  camera.baseline_m = rectification.baseline_m;
+  camera.width = calibration->image_width;
+  camera.height = calibration->image_height;
+  pointing::track::BodyTrackerOptions options;
+  options.seed = seed;
+  if (!cascade.empty()) options.face.cascade_path = cascade;
+  pointing::track::BodyTracker tracker(camera, options);
+  spdlog::info("{}: f={:.1f}px baseline={:.3f}m {}x{}", source->Describe(), camera.focal_px,
+               camera.baseline_m, camera.width, camera.height);
+
+  std::vector<TrackRow> rows;
+  pointing::capture::StereoFrame frame;
+  cv::Mat left, right, left_bgr;
+  std::vector<double> tracking_ms, detection_ms;
+  while (max_frames <= 0 || static_cast<std::int64_t>(rows.size()) < max_frames) {
+    const auto status = source->Next(&frame);
+    if (status == pointing::capture::SourceStatus::kEndOfStream) break;
+    if (status == pointing::capture::SourceStatus::kTimeout) {
+      spdlog::warn("source timeout: {}", source->error());
+      continue;
+    }
+    if (status == pointing::capture::SourceStatus::kError) {
+      throw std::runtime_error("source error: " + source->error());
+    }
+    if (!rectification.identity && !frame.rgbd()) {
+      pointing::capture::Rectify(rectification, frame.left, frame.right, &left, &right);
+    } else {
+      left = frame.left;
+      right = frame.right;
+    }
+    if (left.channels() == 1) {
+      throw std::invalid_argument("pointing-track needs colour images (skin model); source " +
+                                  source_uri + " delivers grey");
+    }
+    pointing::track::FrameInput input;
+    input.frame = frame.sequence;
+    input.time_s = frame.time_s();
+    input.left = left;
+    input.right = right;
+    input.depth_mm = frame.depth_mm;
+    const auto t0 = std::chrono::steady_clock::now();
+    const pointing::track::BodyState state = tracker.Process(input);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    (state.detection_ran || state.hand_detection_ran ? detection_ms : tracking_ms).push_back(ms);
+    TrackRow row = pointing::track::ToTrackRow(state);
+    if (!rows.empty() && row.time_s <= rows.back().time_s) {
+      row.time_s = std::nextafter(rows.back().time_s, 1e300);  // tracks.csv needs rising times
+    }
+    rows.push_back(row);
+  }
+  std::filesystem::create_directories(out_dir);
+  pointing::dataset::TrackWriteOptions write_options;
+  write_options.shoulders = true;
+  pointing::dataset::WriteTracks(std::filesystem::path(out_dir) / "tracks.csv", rows,
+                                 write_options);
+  spdlog::info("{} frames -> {}/tracks.csv; {}", rows.size(), out_dir,
+               tracker.summary().BriefReport());
+  spdlog::info("ms/frame: tracking median {:.2f} (n={}), with detection median {:.2f} (n={})",
+               Quantile(tracking_ms, 0.5), tracking_ms.size(), Quantile(detection_ms, 0.5),
+               detection_ms.size());
+
+  if (!truth_path.empty()) {
+    const std::vector<TrackRow> truth = pointing::dataset::ReadTracks(truth_path);
+    std::map<std::int64_t, const TrackRow*> by_frame;
+    for (const auto& t : truth) by_frame[t.frame] = &t;
+    std::map<std::string, Errors> errors;
+    for (const auto& row : rows) {
+      const auto it = by_frame.find(row.frame);
+      if (it == by_frame.end()) continue;
+      const TrackRow& t = *it->second;
+      const std::pair<const char*, std::pair<const pointing::dataset::OptionalPoint*,
+                                             const pointing::dataset::OptionalPoint*>>
+          parts[] = {{"head", {&row.head, &t.head}},
+                     {"left_hand", {&row.left_hand, &t.left_hand}},
+                     {"right_hand", {&row.right_hand, &t.right_hand}},
+                     {"left_shoulder", {&row.left_shoulder, &t.left_shoulder}},
+                     {"right_shoulder", {&row.right_shoulder, &t.right_shoulder}}};
+      for (const auto& [name, pair] : parts) {
+        if (!*pair.second) continue;
+        Errors& e = errors[name];
+        ++e.truth_frames;
+        if (!*pair.first) continue;
+        ++e.observed;
+        e.values.push_back((**pair.first - **pair.second).norm());
+      }
+    }
+    nlohmann::json report;
+    report["frames"] = rows.size();
+    for (const auto& [name, e] : errors) report[name] = Report(e);
+    report["tracking_ms_median"] = Quantile(tracking_ms, 0.5);
+    report["detection_ms_median"] = Quantile(detection_ms, 0.5);
+    report["detections"] = tracker.summary().full_detections;
+    report["hand_detections"] = tracker.summary().hand_detections;
+    std::cout << report.dump() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "pointing-track: " << e.what() << "\n";
+    return 2;
+  }
+}
