@@ -14,6 +14,15 @@ constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
 
 int RoundUp16(int n) { return std::max(16, (n + 15) / 16 * 16); }
 
+/// Points `view` at the top-left `size` of `buffer` (grown to the image size once), so that
+/// create()/cvtColor()/compute() on it find the right size and do not allocate per frame.
+void View(cv::Mat* buffer, cv::Size full, int type, cv::Size size, cv::Mat* view) {
+  if (buffer->type() != type || buffer->cols < full.width || buffer->rows < full.height) {
+    buffer->create(full, type);
+  }
+  *view = (*buffer)(cv::Rect(0, 0, size.width, size.height));
+}
+
 }  // namespace
 
 DepthProvider::DepthProvider(const StereoCamera& camera, const DepthOptions& options)
@@ -68,7 +77,8 @@ cv::Rect DepthProvider::Roi(const cv::Rect& roi, double z_near_m, double z_far_m
     depth_m->release();
     return clipped;
   }
-  out_.create(clipped.size(), CV_32FC1);
+  const cv::Size full(camera_.width, camera_.height);
+  View(&out_buffer_, full, CV_32FC1, clipped.size(), &out_);
   if (!depth_mm_.empty()) {
     for (int r = 0; r < clipped.height; ++r) {
       const auto* in = depth_mm_.ptr<std::uint16_t>(clipped.y + r) + clipped.x;
@@ -97,6 +107,9 @@ cv::Rect DepthProvider::Roi(const cv::Rect& roi, double z_near_m, double z_far_m
     *depth_m = out_;
     return clipped;
   }
+  View(&left_gray_buffer_, full, CV_8UC1, crop.size(), &left_gray_);
+  View(&right_gray_buffer_, full, CV_8UC1, crop.size(), &right_gray_);
+  View(&disparity_buffer_, full, CV_16SC1, crop.size(), &disparity_);
   ToGray(left_, crop, &left_gray_);
   ToGray(right_, crop, &right_gray_);
   bm_->setBlockSize(options_.block_size);
@@ -136,6 +149,9 @@ void DepthProvider::Coarse(cv::Mat* depth_m, StereoCamera* coarse_camera) {
   }
   POINTING_CHECK(!left_.empty(), "DepthProvider::Coarse called before SetStereo/SetDepthImage");
   const cv::Rect all(0, 0, camera_.width, camera_.height);
+  left_gray_.release();
+  right_gray_.release();
+  disparity_.release();
   ToGray(left_, all, &left_gray_);
   ToGray(right_, all, &right_gray_);
   if (f > 1) {

@@ -65,7 +65,8 @@ class DepthProvider {
   DepthOptions options_;
   cv::Ptr<cv::StereoBM> bm_;
   cv::Mat left_, right_, depth_mm_;
-  cv::Mat left_gray_, right_gray_, disparity_, out_;
+  cv::Mat left_gray_, right_gray_, disparity_, out_;  // views into the buffers below
+  cv::Mat left_gray_buffer_, right_gray_buffer_, disparity_buffer_, out_buffer_;
   cv::Mat coarse_left_, coarse_right_, coarse_out_;
 };
 

@@ -132,7 +132,11 @@ std::optional<SkinModel> SkinModel::FromFace(const cv::Mat& bgr, const cv::Rect&
 cv::Rect SkinModel::Classify(const cv::Mat& bgr, const cv::Rect& roi, cv::Mat* scores) const {
   POINTING_CHECK(bgr.type() == CV_8UC3, "SkinModel::Classify needs a CV_8UC3 BGR image");
   const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
-  scores->create(std::max(0, r.height), std::max(0, r.width), CV_8UC1);
+  // A caller-provided view of the right size is filled in place (no allocation).
+  if (scores->rows != std::max(0, r.height) || scores->cols != std::max(0, r.width) ||
+      scores->type() != CV_8UC1) {
+    scores->create(std::max(0, r.height), std::max(0, r.width), CV_8UC1);
+  }
   for (int row = 0; row < r.height; ++row) {
     const auto* p = bgr.ptr<cv::Vec3b>(r.y + row) + r.x;
     auto* out = scores->ptr<std::uint8_t>(row);

@@ -29,8 +29,9 @@ struct Part {
   bool detected_now = false;
   // Observation of the frame around the particles.
   cv::Rect roi;
-  cv::Mat scores;  ///< CV_8UC1 skin scores of roi
-  cv::Mat depth;   ///< CV_32FC1 metres of roi, NaN unknown
+  cv::Mat scores;  ///< CV_8UC1 skin scores of roi (a view into scores_buffer)
+  cv::Mat depth;   ///< CV_32FC1 metres of roi, NaN unknown (a view into depth_buffer)
+  cv::Mat scores_buffer, depth_buffer;  ///< image-sized once: no allocation per frame
   // Similarity check memory.
   bool has_previous = false;
   double previous_fill = 0.0;
@@ -171,8 +172,19 @@ void Observe(const detect::StereoCamera& camera, const detect::SkinModel& skin, 
   const cv::Rect wanted(
       cv::Point(static_cast<int>(std::floor(u0)), static_cast<int>(std::floor(v0))),
       cv::Point(static_cast<int>(std::ceil(u1)) + 1, static_cast<int>(std::ceil(v1)) + 1));
-  part->roi = skin.Classify(bgr, wanted, &part->scores);
-  if (part->roi.empty()) return;
+  const cv::Rect clipped = wanted & cv::Rect(0, 0, camera.width, camera.height);
+  if (clipped.empty()) {
+    part->roi = cv::Rect();
+    return;
+  }
+  if (part->scores_buffer.empty()) {
+    part->scores_buffer.create(camera.height, camera.width, CV_8UC1);
+    part->depth_buffer.create(camera.height, camera.width, CV_32FC1);
+  }
+  const cv::Rect local(0, 0, clipped.width, clipped.height);
+  part->scores = part->scores_buffer(local);
+  part->depth = part->depth_buffer(local);
+  part->roi = skin.Classify(bgr, clipped, &part->scores);
   cv::Mat z;
   depth->Roi(part->roi, z0 - 0.2, z1 + 0.2, &z);
   z.copyTo(part->depth);
