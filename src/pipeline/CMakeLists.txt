@@ -1,5 +1,5 @@
 # The onboard process's event model, sinks and track-level recognizer.
-add_library(pointing_pipeline STATIC events.cpp sinks.cpp recognizer.cpp config.cpp)
+add_library(pointing_pipeline STATIC events.cpp sinks.cpp recognizer.cpp config.cpp evaluate.cpp)
 add_library(pointing::pipeline ALIAS pointing_pipeline)
 target_include_directories(pointing_pipeline PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pointing_pipeline
@@ -11,3 +11,7 @@ if(TARGET pointing_hmm)
   target_link_libraries(pointing_pipeline PUBLIC pointing::hmm)
   target_compile_definitions(pointing_pipeline PUBLIC POINTING_HAVE_CASCADE=1)
 endif()
+
+add_executable(pointing-recognize tools/pointing-recognize.cpp)
+target_link_libraries(pointing-recognize PRIVATE pointing::pipeline pointing::dataset pointing::common
+  Boost::program_options spdlog::spdlog)

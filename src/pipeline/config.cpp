@@ -131,6 +131,7 @@ RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
 
 std::string ToYaml(const RecognizerOptions& o) {
   YAML::Emitter out;
+  out.SetDoublePrecision(15);  // 0.17, not 0.17000000000000001
   out << YAML::BeginMap;
   out << YAML::Key << "estimator" << YAML::Value << o.estimator;
   out << YAML::Key << "fallback_estimator" << YAML::Value << o.fallback_estimator;

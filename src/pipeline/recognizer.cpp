@@ -56,34 +56,43 @@ Recognizer::Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> prov
       events_(options.events) {
   std::string why;
   POINTING_CHECK(options_.IsValid(&why), "RecognizerOptions: " + why);
-  POINTING_CHECK(provider_ != nullptr, "Recognizer: null phase provider");
   estimator_ = direction::MakeEstimator(options_.estimator, options_.estimators);
   if (!options_.fallback_estimator.empty() && options_.fallback_estimator != options_.estimator)
     fallback_ = direction::MakeEstimator(options_.fallback_estimator, options_.estimators);
   if (scene_.camera_pose) X_robot_camera_ = direction::RobotFromCamera(*scene_.camera_pose);
 }
 
+direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
+                                             const PhaseEstimate& estimate,
+                                             const direction::EstimatorOptions& options) {
+  direction::DirectionInput in;
+  in.parts = direction::BodyParts::FromTrackRow(row);
+  in.pointing_hand = estimate.pointing_hand != dataset::Hand::kNone
+                         ? estimate.pointing_hand
+                         : direction::ChoosePointingHand(in.parts, options);
+  in.mapped_hand = estimate.mapped_hand_camera;
+  in.mapped_hand_posterior = estimate.mapped_hand_posterior_camera;
+  in.arm_length_m = estimate.arm_length_m;
+  if (estimate.shoulder_camera) {
+    if (in.pointing_hand == dataset::Hand::kLeft && !in.parts.left_shoulder)
+      in.parts.left_shoulder = estimate.shoulder_camera;
+    if (in.pointing_hand == dataset::Hand::kRight && !in.parts.right_shoulder)
+      in.parts.right_shoulder = estimate.shoulder_camera;
+  }
+  return in;
+}
+
 RecognizedFrame Recognizer::Process(const dataset::TrackRow& row) {
+  POINTING_CHECK(provider_ != nullptr, "Recognizer::Process(row): no phase provider");
+  return Process(row, provider_->Step(row));
+}
+
+RecognizedFrame Recognizer::Process(const dataset::TrackRow& row, const PhaseEstimate& estimate) {
   RecognizedFrame out;
   out.frame = row.frame;
   out.time_s = row.time_s;
-  out.estimate = provider_->Step(row);
-
-  direction::DirectionInput in;
-  in.parts = direction::BodyParts::FromTrackRow(row);
-  in.pointing_hand = out.estimate.pointing_hand != dataset::Hand::kNone
-                         ? out.estimate.pointing_hand
-                         : direction::ChoosePointingHand(in.parts, options_.estimators);
-  in.mapped_hand = out.estimate.mapped_hand_camera;
-  in.mapped_hand_posterior = out.estimate.mapped_hand_posterior_camera;
-  in.arm_length_m = out.estimate.arm_length_m;
-  // A provider's shoulder estimate fills an unobserved shoulder of the pointing side.
-  if (out.estimate.shoulder_camera) {
-    if (in.pointing_hand == dataset::Hand::kLeft && !in.parts.left_shoulder)
-      in.parts.left_shoulder = out.estimate.shoulder_camera;
-    if (in.pointing_hand == dataset::Hand::kRight && !in.parts.right_shoulder)
-      in.parts.right_shoulder = out.estimate.shoulder_camera;
-  }
+  out.estimate = estimate;
+  const direction::DirectionInput in = MakeDirectionInput(row, estimate, options_.estimators);
   out.pointing_hand = in.pointing_hand;
 
   out.ray_camera = estimator_->Estimate(in);

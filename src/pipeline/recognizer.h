@@ -53,6 +53,15 @@ class LabelPhaseProvider final : public PhaseProvider {
   std::map<std::int64_t, dataset::LabelRow> by_frame_;
 };
 
+struct RecognizerOptions;
+
+/// The estimators' input for one frame: the row's parts, the provider's pointing hand (else the
+/// most extended one), mapped hands, arm length, and its shoulder estimate for an unobserved
+/// pointing shoulder.
+direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
+                                             const PhaseEstimate& estimate,
+                                             const direction::EstimatorOptions& options);
+
 struct RecognizerOptions {
   /// Direction estimator (direction/estimators.h names). `hmm` is the paper's method; the
   /// evaluation (issue 7) decides the shipped default.
@@ -88,12 +97,16 @@ struct RecognizerSummary {
 
 class Recognizer {
  public:
-  /// @throws std::invalid_argument for invalid options, an unknown estimator name, or a null
-  /// provider.
+  /// `provider` may be null when only Process(row, estimate) is used.
+  /// @throws std::invalid_argument for invalid options or an unknown estimator name.
   Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> provider,
              const RecognizerOptions& options = {});
 
+  /// One frame through the provider, direction, task and events.
+  /// @throws std::invalid_argument without a provider.
   RecognizedFrame Process(const dataset::TrackRow& row);
+  /// The same with the provider's output given (e.g. computed once for several recognizers).
+  RecognizedFrame Process(const dataset::TrackRow& row, const PhaseEstimate& estimate);
 
   /// X_robot_camera when the scene has a camera_pose.
   const std::optional<Eigen::Isometry3d>& X_robot_camera() const { return X_robot_camera_; }
