@@ -10,11 +10,13 @@
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "capture/calibration.h"
@@ -51,7 +53,7 @@ nlohmann::json Report(const Errors& e) {
 }
 
 int Run(int argc, char** argv) {
-  std::string source_uri, out_dir, calibration_path, truth_path, cascade;
+  std::string source_uri, out_dir, calibration_path, truth_path, cascade, masks_dir;
   std::int64_t max_frames = 0;
   std::uint64_t seed = 1;
   bool verbose = false;
@@ -63,7 +65,10 @@ int Run(int argc, char** argv) {
       "calibration", po::value(&calibration_path),
       "calibration.yml (default: the one the source comes with)")(
       "truth", po::value(&truth_path), "truth tracks.csv: print 3D errors as JSON on stdout")(
-      "frames", po::value(&max_frames), "stop after this many frames (0 = all)")(
+      "masks", po::value(&masks_dir),
+      "folder of the simulator's skin masks (NNNNNN.png: 1 face, 2/3 hands, 4 neck, 5 body): "
+      "score the skin model per pixel inside the person")("frames", po::value(&max_frames),
+                                                          "stop after this many frames (0 = all)")(
       "seed", po::value(&seed)->default_value(1), "seed of the particle filters")(
       "cascade", po::value(&cascade), "Haar cascade file (default: Debian's opencv-data)")(
       "verbose,v", po::bool_switch(&verbose), "debug logging on stderr");
@@ -110,6 +115,10 @@ int Run(int argc, char** argv) {
   pointing::capture::StereoFrame frame;
   cv::Mat left, right, left_bgr;
   std::vector<double> tracking_ms, detection_ms;
+  // Skin classification against the masks: face+hand pixels found, body pixels taken for skin.
+  std::int64_t skin_total = 0, skin_found = 0, face_total = 0, face_found = 0, body_total = 0,
+               body_false = 0;
+  cv::Mat scores;
   while (max_frames <= 0 || static_cast<std::int64_t>(rows.size()) < max_frames) {
     const auto status = source->Next(&frame);
     if (status == pointing::capture::SourceStatus::kEndOfStream) break;
@@ -141,6 +150,34 @@ int Run(int argc, char** argv) {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     (state.detection_ran || state.hand_detection_ran ? detection_ms : tracking_ms).push_back(ms);
+    if (!masks_dir.empty() && tracker.skin_model()) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06lld", static_cast<long long>(frame.sequence));
+      const auto mask_path = std::filesystem::path(masks_dir) / (std::string(name) + ".png");
+      const cv::Mat mask = cv::imread(mask_path.string(), cv::IMREAD_UNCHANGED);
+      if (mask.empty() || mask.size() != left.size() || mask.type() != CV_8UC1) {
+        throw pointing::FileError(mask_path.string(), "",
+                                  "expected an 8-bit mask of the image size");
+      }
+      const cv::Rect person = cv::boundingRect(mask > 0);
+      const auto& skin = *tracker.skin_model();
+      skin.Classify(left, person, &scores);
+      for (int r = 0; r < person.height; ++r) {
+        const auto* m = mask.ptr<std::uint8_t>(person.y + r) + person.x;
+        const auto* s = scores.ptr<std::uint8_t>(r);
+        for (int c = 0; c < person.width; ++c) {
+          const bool is_skin = s[c] >= skin.threshold();
+          if (m[c] >= 1 && m[c] <= 3) {
+            ++skin_total;
+            skin_found += is_skin;
+            if (m[c] == 1) face_total += 1, face_found += is_skin;
+          } else if (m[c] == 5) {
+            ++body_total;
+            body_false += is_skin;
+          }
+        }
+      }
+    }
     TrackRow row = pointing::track::ToTrackRow(state);
     if (!rows.empty() && row.time_s <= rows.back().time_s) {
       row.time_s = std::nextafter(rows.back().time_s, 1e300);  // tracks.csv needs rising times
@@ -158,38 +195,47 @@ int Run(int argc, char** argv) {
                Quantile(tracking_ms, 0.5), tracking_ms.size(), Quantile(detection_ms, 0.5),
                detection_ms.size());
 
-  if (!truth_path.empty()) {
-    const std::vector<TrackRow> truth = pointing::dataset::ReadTracks(truth_path);
-    std::map<std::int64_t, const TrackRow*> by_frame;
-    for (const auto& t : truth) by_frame[t.frame] = &t;
-    std::map<std::string, Errors> errors;
-    for (const auto& row : rows) {
-      const auto it = by_frame.find(row.frame);
-      if (it == by_frame.end()) continue;
-      const TrackRow& t = *it->second;
-      const std::pair<const char*, std::pair<const pointing::dataset::OptionalPoint*,
-                                             const pointing::dataset::OptionalPoint*>>
-          parts[] = {{"head", {&row.head, &t.head}},
-                     {"left_hand", {&row.left_hand, &t.left_hand}},
-                     {"right_hand", {&row.right_hand, &t.right_hand}},
-                     {"left_shoulder", {&row.left_shoulder, &t.left_shoulder}},
-                     {"right_shoulder", {&row.right_shoulder, &t.right_shoulder}}};
-      for (const auto& [name, pair] : parts) {
-        if (!*pair.second) continue;
-        Errors& e = errors[name];
-        ++e.truth_frames;
-        if (!*pair.first) continue;
-        ++e.observed;
-        e.values.push_back((**pair.first - **pair.second).norm());
-      }
-    }
+  if (!truth_path.empty() || !masks_dir.empty()) {
     nlohmann::json report;
+    if (!truth_path.empty()) {
+      const std::vector<TrackRow> truth = pointing::dataset::ReadTracks(truth_path);
+      std::map<std::int64_t, const TrackRow*> by_frame;
+      for (const auto& t : truth) by_frame[t.frame] = &t;
+      std::map<std::string, Errors> errors;
+      for (const auto& row : rows) {
+        const auto it = by_frame.find(row.frame);
+        if (it == by_frame.end()) continue;
+        const TrackRow& t = *it->second;
+        const std::pair<const char*, std::pair<const pointing::dataset::OptionalPoint*,
+                                               const pointing::dataset::OptionalPoint*>>
+            parts[] = {{"head", {&row.head, &t.head}},
+                       {"left_hand", {&row.left_hand, &t.left_hand}},
+                       {"right_hand", {&row.right_hand, &t.right_hand}},
+                       {"left_shoulder", {&row.left_shoulder, &t.left_shoulder}},
+                       {"right_shoulder", {&row.right_shoulder, &t.right_shoulder}}};
+        for (const auto& [name, pair] : parts) {
+          if (!*pair.second) continue;
+          Errors& e = errors[name];
+          ++e.truth_frames;
+          if (!*pair.first) continue;
+          ++e.observed;
+          e.values.push_back((**pair.first - **pair.second).norm());
+        }
+      }
+      for (const auto& [name, e] : errors) report[name] = Report(e);
+    }
     report["frames"] = rows.size();
-    for (const auto& [name, e] : errors) report[name] = Report(e);
     report["tracking_ms_median"] = Quantile(tracking_ms, 0.5);
     report["detection_ms_median"] = Quantile(detection_ms, 0.5);
     report["detections"] = tracker.summary().full_detections;
     report["hand_detections"] = tracker.summary().hand_detections;
+    if (!masks_dir.empty()) {
+      auto ratio = [](std::int64_t a, std::int64_t b) { return b > 0 ? double(a) / b : 0.0; };
+      report["skin_true_positive"] = ratio(skin_found, skin_total);
+      report["skin_face_true_positive"] = ratio(face_found, face_total);
+      report["skin_hands_true_positive"] = ratio(skin_found - face_found, skin_total - face_total);
+      report["skin_false_positive"] = ratio(body_false, body_total);
+    }
     std::cout << report.dump() << "\n";
   }
   return 0;
