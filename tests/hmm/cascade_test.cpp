@@ -1,0 +1,81 @@
+#include "hmm/cascade.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pointing::hmm {
+namespace {
+
+BodyFrame Person(double t, const Eigen::Vector3d& right_hand) {
+  BodyFrame f;
+  f.time_s = t;
+  f.head_camera = Eigen::Vector3d(0.0, -0.3, 3.0);
+  f.left_hand_camera = Eigen::Vector3d(0.2, 0.45, 3.05);  // hanging: the person's left = camera +x
+  f.right_hand_camera = right_hand;
+  return f;
+}
+
+TEST(BodyEstimator, FacingTheCameraPutsTheRightShoulderAtMinusX) {
+  BodyEstimator b;
+  const auto e = b.Update(Person(0.0, Eigen::Vector3d(-0.2, 0.45, 3.05)));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_LT(e->right_shoulder_camera.x(), e->left_shoulder_camera.x());
+  EXPECT_NEAR(e->camera_R_body.col(2).z(), -1.0, 1e-9);  // forward = towards the camera
+  EXPECT_NEAR(e->camera_R_body.col(0).x(), -1.0, 1e-9);  // the person's right = camera -x
+  EXPECT_NEAR(e->arm_length_m, 0.386 * 1.70, 1e-12);
+}
+
+TEST(BodyEstimator, PicksTheRaisedHandWithHysteresis) {
+  BodyEstimator b;
+  // Left hand raised forward (towards the camera), right hanging.
+  BodyFrame f = Person(0.0, Eigen::Vector3d(-0.2, 0.45, 3.05));
+  f.left_hand_camera = Eigen::Vector3d(0.25, -0.15, 2.4);
+  EXPECT_EQ(b.Update(f)->pointing_hand, Hand::kLeft);
+  // Both about equally low: keep the left.
+  f.left_hand_camera = Eigen::Vector3d(0.2, 0.45, 3.05);
+  EXPECT_EQ(b.Update(f)->pointing_hand, Hand::kLeft);
+  const auto mirrored = b.Update(f)->camera_R_arm;
+  EXPECT_NEAR(mirrored.col(0).x(), 1.0, 1e-9);  // outward for the left arm = camera +x
+}
+
+TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
+  auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
+  Cascade c(stage1, nullptr);
+  CascadeOutput out;
+  for (int i = 0; i < 10; ++i) out = c.Process(Person(0.1 * i, Eigen::Vector3d(-0.25, -0.2, 2.5)));
+  ASSERT_TRUE(out.ray_camera.has_value());
+  EXPECT_FALSE(out.carried);
+  EXPECT_NEAR(out.ray_camera->direction_camera.norm(), 1.0, 1e-12);
+  const int state = out.state;
+  BodyFrame nan_frame = Person(1.0, Eigen::Vector3d(NAN, 0.0, 3.0));
+  nan_frame.left_hand_camera.reset();
+  out = c.Process(nan_frame);
+  EXPECT_TRUE(out.carried);
+  EXPECT_EQ(out.state, state);
+  ASSERT_TRUE(out.mapped_hand_camera.has_value());
+  EXPECT_TRUE(out.mapped_hand_camera->allFinite());
+  BodyFrame no_head = Person(1.1, Eigen::Vector3d(-0.25, -0.2, 2.5));
+  no_head.head_camera = Eigen::Vector3d(NAN, NAN, NAN);
+  out = c.Process(no_head);
+  EXPECT_TRUE(out.carried);
+  out = c.Process(Person(1.2, Eigen::Vector3d(-0.25, -0.2, 2.5)));
+  EXPECT_FALSE(out.carried);
+  EXPECT_TRUE(out.mapped_hand_camera->allFinite());
+  EXPECT_TRUE(out.window.has_value() && out.window->allFinite());
+}
+
+TEST(Cascade, MappedHandLiesOnTheShoulderSphere) {
+  auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
+  Cascade c(stage1, nullptr);
+  for (int i = 0; i < 20; ++i) {
+    const CascadeOutput out = c.Process(Person(0.1 * i, Eigen::Vector3d(-0.3, -0.1 - 0.02 * i, 2.6)));
+    ASSERT_TRUE(out.body && out.mapped_hand_camera);
+    EXPECT_NEAR((*out.mapped_hand_camera - out.body->shoulder_camera).norm(), out.body->arm_length_m, 1e-9);
+    EXPECT_NEAR((*out.mapped_hand_posterior_camera - out.body->shoulder_camera).norm(),
+                out.body->arm_length_m, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace pointing::hmm

@@ -1,0 +1,134 @@
+#include "hmm/model_io.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/check.h"
+#include "test_models.h"
+
+namespace pointing::hmm {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ModelIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hmm_io_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Writes `text` to a file and expects LoadHmm to throw a FileError naming `key`.
+  void ExpectHmmError(const std::string& text, const std::string& key) {
+    const fs::path p = dir_ / "bad.yml";
+    WriteFileAtomically(p, text);
+    try {
+      LoadHmm(p);
+      ADD_FAILURE() << "no error for key " << key;
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.file(), p.string());
+      if (key == "line") {
+        EXPECT_EQ(e.where().rfind("line ", 0), 0u) << e.what();
+      } else {
+        EXPECT_EQ(e.where(), key) << e.what();
+      }
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ModelIo, HmmRoundTripsExactly) {
+  std::mt19937_64 rng(2);
+  const Hmm m = testing::RandomHmm(3, 2, rng);
+  SaveHmm(dir_ / "m.yml", m);
+  const Hmm back = LoadHmm(dir_ / "m.yml");
+  EXPECT_EQ(back.transition(), m.transition());
+  EXPECT_EQ(back.initial(), m.initial());
+  const Sequence o = testing::SampleSequence(m, 20, rng);
+  EXPECT_DOUBLE_EQ(back.LogLikelihood(o), m.LogLikelihood(o));
+}
+
+const char* kGood = R"(format_version: 1
+kind: hmm
+states: 2
+dim: 1
+components: 1
+covariance_type: full
+initial: [0.5, 0.5]
+transition: [[0.9, 0.1], [0.2, 0.8]]
+emissions:
+  - {weights: [1.0], means: [[0.0]], covariances: [[[1.0]]]}
+  - {weights: [1.0], means: [[2.0]], covariances: [[[0.5]]]}
+)";
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+TEST_F(ModelIo, BadFilesNameTheKey) {
+  WriteFileAtomically(dir_ / "good.yml", kGood);
+  EXPECT_NO_THROW(LoadHmm(dir_ / "good.yml"));
+  ExpectHmmError(Replace(kGood, "format_version: 1", "format_version: 7"), "format_version");
+  ExpectHmmError(Replace(kGood, "initial: [0.5, 0.5]\n", ""), "initial");
+  ExpectHmmError(Replace(kGood, "[[0.9, 0.1], [0.2, 0.8]]", "[[0.9, 0.1], [0.2, 0.7]]"),
+                 "transition[1]");
+  ExpectHmmError(Replace(kGood, "[[0.9, 0.1], [0.2, 0.8]]", "[[0.9, 0.1]]"), "transition");
+  ExpectHmmError(Replace(kGood, "covariances: [[[0.5]]]", "covariances: [[[-0.5]]]"),
+                 "emissions[1].covariances[0]");
+  ExpectHmmError(Replace(kGood, "means: [[2.0]]", "means: [[2.0, 1.0]]"), "emissions[1].means[0]");
+  ExpectHmmError(Replace(kGood, "kind: hmm", "kind: spotting_hmms"), "kind");
+  ExpectHmmError("format_version: 1\nkind: hmm\nstates: [oops\n", "line");  // line and column
+}
+
+TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
+  const HemisphereModel h = HemisphereModel::Prior();
+  SaveHemisphereModel(dir_ / kHemisphereFile, h);
+  const HemisphereModel h2 = LoadHemisphereModel(dir_ / kHemisphereFile);
+  EXPECT_EQ(h2.hmm().transition(), h.hmm().transition());
+  const Eigen::Vector3d o(0.1, -0.5, 0.6);
+  for (int j = 0; j < 101; ++j)
+    EXPECT_DOUBLE_EQ(h2.hmm().emissions()[j].LogDensity(o), h.hmm().emissions()[j].LogDensity(o));
+
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::array<std::vector<Sequence>, kPhaseCount> windows;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 20; ++i) windows[c].push_back(Sequence::NullaryExpr(6, 5, [&] { return n(rng) + c; }));
+  SpottingOptions so;
+  so.max_iterations = 3;
+  const SpottingModel s = SpottingModel::Train(windows, so);
+  SaveSpottingModel(dir_ / kSpottingFile, s);
+  const SpottingModel s2 = LoadSpottingModel(dir_ / kSpottingFile);
+  EXPECT_EQ(s2.options().window_frames(), 5);
+  const auto a = s.LogLikelihoods(windows[1][0]);
+  const auto b = s2.LogLikelihoods(windows[1][0]);
+  for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
+
+  // A spotting file with a broken class names the class path.
+  std::string text = ReadTextFile(dir_ / kSpottingFile);
+  text = std::regex_replace(text, std::regex("move_to:"), "moveto:");
+  WriteFileAtomically(dir_ / "bad.yml", text);
+  try {
+    LoadSpottingModel(dir_ / "bad.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "classes.move_to");
+  }
+}
+
+}  // namespace
+}  // namespace pointing::hmm

@@ -1,0 +1,113 @@
+#include "hmm/spotting.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace pointing::hmm {
+namespace {
+
+Eigen::Vector3d Path(double t) { return Eigen::Vector3d(0.3 * t, std::sin(2.0 * t), 0.1 * t * t); }
+
+TEST(FeatureWindow, SameWindowAtTenThirtyAndFiftyFramesPerSecond) {
+  // A smooth trajectory sampled at 10, 30 and 50 frames/s: the windows ending at the same time
+  // agree to the linear-interpolation error (small for this curve), and velocities are in m/s.
+  const SpottingOptions o;
+  std::vector<Sequence> at_end;
+  for (double fps : {10.0, 30.0, 50.0}) {
+    FeatureWindow w(o.model_fps, o.window_frames());
+    std::optional<Sequence> last;
+    const int frames = static_cast<int>(std::lround(2.0 * fps));
+    for (int i = 0; i <= frames; ++i) {
+      w.Push(i / fps, Path(i / fps));
+      if (i < frames) continue;
+      last = w.Window();
+    }
+    ASSERT_TRUE(last.has_value());
+    at_end.push_back(*last);
+  }
+  ASSERT_EQ(at_end[0].cols(), 5);
+  EXPECT_LT((at_end[0] - at_end[1]).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((at_end[0] - at_end[2]).cwiseAbs().maxCoeff(), 1e-9);
+  // Finite difference at 10 frames/s of x = 0.3 t is 0.3 m/s.
+  EXPECT_NEAR(at_end[1](3, 4), 0.3, 1e-9);
+  EXPECT_TRUE(at_end[0].block(0, 4, 3, 1).isApprox(Path(2.0), 1e-12));
+}
+
+TEST(FeatureWindow, NoWindowUntilHalfASecondOfHistory) {
+  FeatureWindow w(10.0, 5);
+  for (int i = 0; i < 5; ++i) {
+    w.Push(i * 0.1, Eigen::Vector3d::Zero());
+    EXPECT_FALSE(w.Window().has_value()) << i;
+  }
+  w.Push(0.5, Eigen::Vector3d::Zero());
+  EXPECT_TRUE(w.Window().has_value());
+  w.Push(0.5, Eigen::Vector3d::Ones());  // repeated time: ignored
+  EXPECT_EQ(w.Window()->col(4).head<3>(), Eigen::Vector3d::Zero());
+  w.Push(0.6, Eigen::Vector3d(NAN, 0, 0));  // non-finite: ignored
+  EXPECT_TRUE(w.Window()->allFinite());
+}
+
+// Synthetic 6D windows: still low hand (non_gesture), fast rising (move_to), still raised
+// (point_to).
+Sequence SyntheticWindow(int cls, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 0.02);
+  Sequence w(6, 5);
+  for (int t = 0; t < 5; ++t) {
+    Eigen::Vector3d p, v;
+    if (cls == 0) {
+      p = Eigen::Vector3d(0.05, -0.6, 0.1);
+      v = Eigen::Vector3d::Zero();
+    } else if (cls == 1) {
+      p = Eigen::Vector3d(0.2, -0.5 + 0.12 * t, 0.3);
+      v = Eigen::Vector3d(0.0, 1.2, 0.3);
+    } else {
+      p = Eigen::Vector3d(0.3, 0.05, 0.55);
+      v = Eigen::Vector3d::Zero();
+    }
+    for (int k = 0; k < 3; ++k) {
+      w(k, t) = p(k) + n(rng);
+      w(3 + k, t) = v(k) + 5 * n(rng);
+    }
+  }
+  return w;
+}
+
+TEST(SpottingModel, ClassifiesSeparableWindowsAndExposesThreeLikelihoods) {
+  std::mt19937_64 rng(8);
+  std::array<std::vector<Sequence>, kPhaseCount> train;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 80; ++i) train[c].push_back(SyntheticWindow(c, rng));
+  SpottingTrainingSummary s;
+  const SpottingModel m = SpottingModel::Train(train, SpottingOptions{}, &s);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(s.windows[c], 80);
+    // Left-right topology survives Baum-Welch.
+    const Eigen::MatrixXd& a = m.models()[c].transition();
+    EXPECT_EQ(a(1, 0), 0.0);
+    EXPECT_EQ(a(2, 0), 0.0);
+    EXPECT_EQ(a(2, 1), 0.0);
+    EXPECT_EQ(a(0, 2), 0.0);
+  }
+  int correct = 0;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 50; ++i) {
+      const auto ll = m.LogLikelihoods(SyntheticWindow(c, rng));
+      for (double v : ll) EXPECT_TRUE(std::isfinite(v));
+      correct += SpottingModel::Classify(ll) == static_cast<Phase>(c);
+    }
+  EXPECT_GE(correct, 147);  // >= 98 % on clearly separated classes
+}
+
+TEST(SpottingOptions, WindowIsDefinedInSeconds) {
+  SpottingOptions o;
+  EXPECT_EQ(o.window_frames(), 5);  // paper: 5 frames at 10 frames/s
+  o.model_fps = 30;
+  EXPECT_EQ(o.window_frames(), 15);
+  o.window_s = -1;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pointing::hmm
