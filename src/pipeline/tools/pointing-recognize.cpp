@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   // clang-format off
   desc.add_options()
     ("help,h", "show this help")
-    ("take", po::value<std::vector<std::string>>(), "take folder (repeatable); its scene.yml, else ../../scene.yml")
+    ("take", po::value<std::vector<std::string>>(), "take folder (repeatable, or bare arguments); its scene.yml, else ../../scene.yml")
     ("data", po::value<std::string>(), "dataset folder (scene.yml + <subject>/<take>/)")
     ("scene", po::value<std::string>(), "scene.yml overriding the takes' scenes")
     ("phases", po::value<std::string>()->default_value("auto"),
@@ -92,7 +92,9 @@ int main(int argc, char** argv) {
   // clang-format on
   try {
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::positional_options_description positional;
+    positional.add("take", -1);  // bare arguments are take folders
+    po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
     po::notify(vm);
     if (vm.count("help")) {
       std::cout << desc << "\n";
