@@ -1,5 +1,6 @@
 #include "capture/depth.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -92,12 +93,16 @@ DisparitySummary DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat&
   if (summary.roi.area() < size.area()) disparity_px->setTo(kNaN);
   if (summary.roi_pixels == 0) return summary;
 
-  // The matcher needs, left of the roi, the search range plus half a window of context, and
-  // half a window around it.
+  // Context the matcher needs around the roi: the search range plus half a window on the left;
+  // the same on the right for the left-right consistency check; half a window plus the
+  // prefilter's half size (4 px for OpenCV's default 9) above and below. With it, StereoBM gives
+  // inside the roi what it gives on the whole image (speckle filtering off); StereoSGBM
+  // aggregates along whole image paths, so it differs slightly near the roi's border.
   const int half = options_.block_size / 2;
-  const int reach = options_.min_disparity + options_.num_disparities + half;
-  const cv::Rect work = cv::Rect(summary.roi.x - reach, summary.roi.y - half,
-                                 summary.roi.width + reach + half, summary.roi.height + 2 * half) &
+  const int reach = std::max(0, options_.min_disparity) + options_.num_disparities + half;
+  const int vertical = half + 4;
+  const cv::Rect work = cv::Rect(summary.roi.x - reach, summary.roi.y - vertical,
+                                 summary.roi.width + 2 * reach, summary.roi.height + 2 * vertical) &
                         cv::Rect(0, 0, size.width, size.height);
   auto grey = [](const cv::Mat& in, cv::Mat* out) {
     if (in.channels() == 3) {

@@ -4,6 +4,7 @@
 #include <libv4l2.h>
 #include <linux/videodev2.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -48,8 +49,22 @@ class V4l2Device {
     if (!S_ISCHR(st.st_mode)) {
       throw SourceError("v4l2:" + path + ": not a video device (not a character device)");
     }
-    fd_ = v4l2_open(path.c_str(), O_RDWR | O_NONBLOCK);
-    if (fd_ < 0) throw SourceError("v4l2:" + path + ": cannot open (v4l2_open: " + Errno() + ")");
+    const int raw = ::open(path.c_str(), O_RDWR | O_NONBLOCK);
+    if (raw < 0) throw SourceError("v4l2:" + path + ": cannot open (open: " + Errno() + ")");
+    // Ask the driver itself first: libv4l2 would print its own complaint for non-V4L2 devices.
+    v4l2_capability cap{};
+    if (::ioctl(raw, VIDIOC_QUERYCAP, &cap) != 0) {
+      const std::string why = Errno();
+      ::close(raw);
+      throw SourceError("v4l2:" + path + ": not a video device (VIDIOC_QUERYCAP: " + why + ")");
+    }
+    fd_ = v4l2_fd_open(raw, 0);
+    if (fd_ < 0) {
+      const std::string why = Errno();
+      ::close(raw);
+      throw SourceError("v4l2:" + path + ": libv4l2 cannot take the device (v4l2_fd_open: " + why +
+                        ")");
+    }
     try {
       Configure(options);
     } catch (...) {

@@ -1,0 +1,217 @@
+// aravis: with two of Aravis's own fake cameras: the in-process Fake_1 and the GigE Vision fake
+// (arv-fake-gv-camera-0.8, real GVCP/GVSP over loopback), started and stopped by the test.
+#include <arv.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "capture/stereo_source.h"
+#include "capture/take_writer.h"
+#include "dataset/io.h"
+#include "test_util.h"
+
+extern char** environ;
+
+namespace pointing::capture {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::FreshDir;
+using testing::RunCommand;
+
+/// Runs arv-fake-gv-camera-0.8 on 127.0.0.1 for the lifetime of the object. Only one fake GigE
+/// camera can listen on 127.0.0.1, so an flock serialises the tests of every build directory.
+class FakeGvCamera {
+ public:
+  FakeGvCamera() {
+    lock_fd_ = ::open("/tmp/pointing-fake-gv-camera.lock", O_CREAT | O_RDWR, 0666);
+    if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_EX);
+    serial_ = "PT" + std::to_string(::getpid());
+    std::string exe = ARV_FAKE_GV_CAMERA_EXE;
+    std::vector<std::string> args = {exe, "-i", "127.0.0.1", "-s", serial_};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    if (posix_spawn(&pid_, exe.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~FakeGvCamera() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGCONT);
+      ::kill(pid_, SIGTERM);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+    }
+    if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+  }
+
+  /// Device id as Aravis lists it.
+  std::string id() const { return "Aravis-Fake-" + serial_; }
+  pid_t pid() const { return pid_; }
+
+  /// Waits until Aravis discovers the camera (true) or the process died / 10 s passed.
+  bool WaitDiscovered() const {
+    if (pid_ <= 0) return false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < deadline) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) return false;  // exited: bind failed
+      arv_update_device_list();
+      for (unsigned i = 0; i < arv_get_n_devices(); ++i) {
+        if (id() == arv_get_device_id(i)) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+
+ private:
+  int lock_fd_ = -1;
+  pid_t pid_ = -1;
+  std::string serial_;
+};
+
+bool SameImage(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
+}
+
+TEST(AravisSource, AcquiresThirtyStereoFramesFromTwoFakeCameras) {
+  FakeGvCamera gv;
+  ASSERT_TRUE(gv.WaitDiscovered()) << "arv-fake-gv-camera-0.8 did not come up as " << gv.id();
+  std::vector<StereoFrame> frames;
+  SourceStats stats;
+  {
+    SourceOptions options;
+    options.timeout_s = 3.0;
+    auto source = OpenSource("aravis:Fake_1," + gv.id(), options);
+    StereoFrame f;
+    for (int i = 0; i < 30; ++i) {
+      ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
+      ASSERT_EQ(f.left.size(), cv::Size(512, 512));  // Aravis fake cameras are 512x512
+      ASSERT_EQ(f.right.size(), f.left.size());
+      ASSERT_EQ(f.left.type(), CV_8UC3);
+      EXPECT_LE(std::abs(f.left_time_s - f.right_time_s), options.max_skew_s);
+      EXPECT_EQ(f.sequence, i);
+      if (!frames.empty()) {
+        EXPECT_GT(f.time_s(), frames.back().time_s());
+      }
+      StereoFrame copy = f;
+      copy.left = f.left.clone();
+      copy.right = f.right.clone();
+      frames.push_back(copy);
+    }
+    stats = source->stats();
+  }  // stops both cameras
+  EXPECT_EQ(stats.pairs, 30);
+  EXPECT_LE(stats.max_skew_s, 0.010);
+  // The fakes draw a moving ramp: consecutive frames differ and images are not flat.
+  double minv, maxv;
+  cv::minMaxLoc(frames[0].left.reshape(1), &minv, &maxv);
+  EXPECT_GT(maxv - minv, 100);
+  EXPECT_FALSE(SameImage(frames[0].right, frames[1].right));
+
+  // Recorded as a take, recording: gives back exactly these frames.
+  const fs::path dir = FreshDir("take");
+  TakeWriter writer(dir);
+  for (const auto& f : frames) ASSERT_TRUE(writer.Write(f));
+  writer.Finish(std::nullopt, {{"source", "aravis:Fake_1," + gv.id()}});
+  auto replay = OpenSource("recording:" + dir.string() + "?realtime=0");
+  StereoFrame r;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    ASSERT_EQ(replay->Next(&r), SourceStatus::kFrame) << replay->error();
+    EXPECT_EQ(r.sequence, static_cast<std::int64_t>(i));
+    EXPECT_TRUE(SameImage(r.left, frames[i].left)) << "left " << i;
+    EXPECT_TRUE(SameImage(r.right, frames[i].right)) << "right " << i;
+    EXPECT_EQ(r.time_s(), frames[i].time_s() - frames[0].time_s());
+  }
+  EXPECT_EQ(replay->Next(&r), SourceStatus::kEndOfStream);
+}
+
+TEST(PointingRecord, RecordsTheFakeCamerasIntoATakeThatReplaysFrameExact) {
+  FakeGvCamera gv;
+  ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
+  const fs::path dir = FreshDir("record");
+  const fs::path take = dir / "take";
+  const auto r =
+      RunCommand(std::string(POINTING_RECORD_EXE) + " --json --frames 30 --source aravis:Fake_1," +
+                     gv.id() + " --out " + take.string(),
+                 dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], 30);
+  EXPECT_EQ(j["pairs"], 30);
+  EXPECT_NE(r.err.find("recorded 30 frames"), std::string::npos) << r.err;  // progress line
+
+  const dataset::FrameIndex index = dataset::ReadFrames(take / "frames.csv");
+  ASSERT_EQ(index.rows.size(), 30u);
+  auto replay = OpenSource("recording:" + take.string() + "?realtime=0");
+  StereoFrame f;
+  for (const auto& row : index.rows) {
+    ASSERT_EQ(replay->Next(&f), SourceStatus::kFrame) << replay->error();
+    EXPECT_EQ(f.sequence, row.frame);
+    EXPECT_EQ(f.time_s(), row.time_s);
+    EXPECT_TRUE(SameImage(f.left, cv::imread((take / row.first).string(), cv::IMREAD_UNCHANGED)));
+    EXPECT_TRUE(SameImage(f.right, cv::imread((take / row.second).string(), cv::IMREAD_UNCHANGED)));
+    EXPECT_EQ(f.left.size(), cv::Size(512, 512));
+  }
+  EXPECT_EQ(replay->Next(&f), SourceStatus::kEndOfStream);
+  EXPECT_EQ(dataset::ReadTake(take).tracks.size(), 30u);
+}
+
+TEST(AravisSource, ACameraThatStopsIsATimeoutNotAHang) {
+  FakeGvCamera gv;
+  ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
+  SourceOptions options;
+  options.timeout_s = 0.5;
+  auto source = OpenSource("aravis:Fake_1," + gv.id(), options);
+  StereoFrame f;
+  ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
+  ASSERT_EQ(::kill(gv.pid(), SIGSTOP), 0);                      // the GigE camera stops delivering
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let in-flight frames land
+  SourceStatus status = SourceStatus::kFrame;
+  auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 20 && status == SourceStatus::kFrame; ++i) {
+    start = std::chrono::steady_clock::now();
+    status = source->Next(&f);
+  }
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(status, SourceStatus::kTimeout);
+  EXPECT_GE(waited, 0.5 - 1e-3);
+  EXPECT_LT(waited, 1.5);
+  EXPECT_NE(source->error().find("no complete frame within"), std::string::npos);
+  EXPECT_GE(source->stats().timeouts, 1);
+  ::kill(gv.pid(), SIGCONT);
+}
+
+TEST(AravisSource, UnknownCameraNamesItAndListsTheDevicesFound) {
+  const std::string m = [] {
+    try {
+      OpenSource("aravis:Fake_1,pointing-no-such-camera");
+    } catch (const SourceError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  EXPECT_NE(m.find("pointing-no-such-camera"), std::string::npos) << m;
+  EXPECT_NE(m.find("devices found"), std::string::npos) << m;
+  EXPECT_THROW(OpenSource("aravis:Fake_1"), SourceError);  // one camera is not a pair
+}
+
+}  // namespace
+}  // namespace pointing::capture
