@@ -115,6 +115,14 @@ int main(int argc, char** argv) {
         continue;
       }
       if (!rectification) continue;
+      if (frame.left.cols != calibration->image_width ||
+          frame.left.rows != calibration->image_height) {
+        failure = "the source delivers " + std::to_string(frame.left.cols) + "x" +
+                  std::to_string(frame.left.rows) + " images but the calibration is for " +
+                  std::to_string(calibration->image_width) + "x" +
+                  std::to_string(calibration->image_height);
+        break;
+      }
       const auto t0 = Clock::now();
       Rectify(*rectification, frame.left, frame.right, &left_rect, &right_rect);
       rectify_ms += 1e3 * std::chrono::duration<double>(Clock::now() - t0).count();
