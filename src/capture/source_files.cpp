@@ -25,8 +25,25 @@ class TakeSource final : public SourceBase {
     }
     const fs::path csv = dir / "frames.csv";
     if (!fs::exists(csv)) {
-      throw SourceError(scheme + ":" + dir.string() + ": no frames.csv in the take (a take " +
-                        "without images cannot be replayed as a source)");
+      // A dataset root (scene.yml + <subject>/<take>/): point at a take that has images.
+      std::string hint;
+      if (fs::exists(dir / "scene.yml")) {
+        std::error_code ec;
+        for (const auto& subject : fs::directory_iterator(dir, ec)) {
+          if (!subject.is_directory()) continue;
+          for (const auto& take : fs::directory_iterator(subject.path(), ec)) {
+            if (fs::exists(take.path() / "frames.csv")) {
+              hint =
+                  "; this is a dataset, give one take, e.g. " + scheme + ":" + take.path().string();
+              break;
+            }
+          }
+          if (!hint.empty()) break;
+        }
+      }
+      throw SourceError(scheme + ":" + dir.string() +
+                        ": no frames.csv (a take without images cannot be replayed as a source)" +
+                        hint);
     }
     index_ = dataset::ReadFrames(csv);
     if (index_.rgbd != rgbd) {

@@ -98,6 +98,15 @@ TEST(OpenSource, MissingTakeIsAnError) {
   const fs::path dir = FreshDir("empty");
   const std::string m = MessageOf([&] { OpenSource("recording:" + dir.string()); });
   EXPECT_NE(m.find("frames.csv"), std::string::npos) << m;
+  // A dataset root instead of a take: the message points at a take with images.
+  const fs::path dataset = FreshDir("dataset");
+  std::ofstream(dataset / "scene.yml") << "format_version: 1\n";
+  fs::create_directories(dataset / "s01" / "take01");
+  dataset::WriteFrames(dataset / "s01" / "take01" / "frames.csv", dataset::FrameIndex{});
+  const std::string d = MessageOf([&] { OpenSource("recording:" + dataset.string()); });
+  EXPECT_NE(d.find("give one take, e.g. recording:" + (dataset / "s01" / "take01").string()),
+            std::string::npos)
+      << d;
 }
 
 /// Writes a stereo take of `n` pattern frames at `fps` through TakeWriter.
