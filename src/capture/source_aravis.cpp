@@ -297,19 +297,12 @@ class AravisSource final : public SourceBase {
     const auto start = Clock::now();
     const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                       std::chrono::duration<double>(options_.timeout_s));
-    if (options_.trigger == Trigger::kSoftware) {
-      // Pace the triggers at fps, then fire both cameras back to back.
-      if (triggered_) std::this_thread::sleep_until(next_trigger_);
-      next_trigger_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>(trigger_period_s_));
-      triggered_ = true;
-      for (auto& camera : cameras_) {
-        std::string why;
-        if (!camera->SoftwareTrigger(&why)) {
-          return Fail("aravis:" + camera->id() + ": software trigger: " + why);
-        }
-      }
-    }
+    // Software trigger: fire both cameras back to back at fps, and again every period until a
+    // pair is complete (a trigger sent while a camera was busy is lost, not queued).
+    const bool software = options_.trigger == Trigger::kSoftware;
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(trigger_period_s_));
+    if (software && triggered_) std::this_thread::sleep_until(next_trigger_);
     while (true) {
       if (auto pair = pairer_.PopPair()) {
         frame->left = std::move(pair->first.image);
@@ -328,8 +321,18 @@ class AravisSource final : public SourceBase {
                         std::to_string(pairer_.queued_left()) + " and right " +
                         std::to_string(pairer_.queued_right()) + " images waiting)");
       }
+      if (software && (!triggered_ || Clock::now() >= next_trigger_)) {
+        next_trigger_ = Clock::now() + period;
+        triggered_ = true;
+        for (auto& camera : cameras_) {
+          std::string why;
+          if (!camera->SoftwareTrigger(&why)) {
+            return Fail("aravis:" + camera->id() + ": software trigger: " + why);
+          }
+        }
+      }
       for (std::size_t i = 0; i < 2; ++i) {
-        // Poll the camera with fewer queued images first, a few ms at a time.
+        // Both cameras in turn, a few ms at a time.
         cv::Mat image;
         double t = 0;
         if (cameras_[i]->Pop(2000, &image, &t, &dropped_)) {

@@ -199,6 +199,25 @@ TEST(AravisSource, ACameraThatStopsIsATimeoutNotAHang) {
   ::kill(gv.pid(), SIGCONT);
 }
 
+TEST(AravisSource, SoftwareTriggerPacesTheGigECamera) {
+  // The GigE fake honours TriggerSource=Software (one frame per TriggerSoftware); Fake_1 keeps
+  // free-running at ~25 Hz. Paired at the trigger rate, not at the free-running rate.
+  FakeGvCamera gv;
+  ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
+  SourceOptions options;
+  options.timeout_s = 5.0;
+  auto source =
+      OpenSource("aravis:Fake_1," + gv.id() + "?trigger=software&fps=10&max_skew_s=0.02", options);
+  StereoFrame f;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
+    EXPECT_LE(std::abs(f.left_time_s - f.right_time_s), 0.02);
+  }
+  const SourceStats& s = source->stats();
+  EXPECT_EQ(s.pairs, 10);
+  EXPECT_LE(s.source_fps(), 10.0 * 1.15);
+}
+
 TEST(AravisSource, UnknownCameraNamesItAndListsTheDevicesFound) {
   const std::string m = [] {
     try {
