@@ -107,6 +107,7 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     f.label = label;
     f.phase = static_cast<Phase>(static_cast<int>(out.phase));
     f.carried = out.carried;
+    f.pointing_hand = static_cast<dataset::Hand>(static_cast<int>(out.pointing_hand));
     f.log_likelihoods = out.log_likelihoods;
 
     direction::DirectionInput input;

@@ -90,6 +90,7 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
   Metrics m;
   std::int64_t correct = 0;
   std::int64_t tsr_hits = 0, tsr_e2e_hits = 0;
+  std::int64_t hand_hits = 0, hand_frames = 0;
   // [scale][estimator, then default]
   std::array<std::array<Mean, kEstimatorCount + 1>, 2> angle, eq10;
   Mean cursor, guidance;
@@ -106,6 +107,10 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
       if (truth == decided) ++correct;
 
       if (f.label.phase != Phase::kPointTo) continue;
+      if (f.label.hand != dataset::Hand::kNone) {
+        ++hand_frames;
+        if (f.pointing_hand == f.label.hand) ++hand_hits;
+      }
 
       // Delay: at an onset, scan this point_to segment for the first point_to decision.
       const bool onset = i == 0 || frames[i - 1].label.phase != Phase::kPointTo ||
@@ -181,6 +186,7 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
   m.guidance_error_m = guidance.Value();
   m.guidance_frames = guidance.n;
   m.delay_s = Median(delays);
+  m.hand_accuracy = Fraction(hand_hits, hand_frames);
   return m;
 }
 

@@ -42,6 +42,7 @@ struct FrameRecord {
   dataset::LabelRow label;                             ///< the truth
   dataset::Phase phase = dataset::Phase::kNonGesture;  ///< the cascade's decision (eq. 6)
   bool carried = false;  ///< the cascade repeated its previous output (no head or hand)
+  dataset::Hand pointing_hand = dataset::Hand::kNone;  ///< the hand the cascade chose
   /// log p(O | lambda_C) per class (index = Phase), nullopt until the cascade's window is full.
   std::optional<std::array<double, kPhases>> log_likelihoods;
   /// One ray per kEstimators entry; nullopt when that estimator had no ray on this frame.
@@ -123,6 +124,9 @@ struct Metrics {
   std::optional<double> delay_s;
   std::int64_t onsets = 0;
   std::int64_t missed_onsets = 0;
+  /// Diagnostic (report.md and folds.csv, not report.json): fraction of labelled point_to frames
+  /// with a labelled hand where the cascade chose that hand.
+  std::optional<double> hand_accuracy;
 };
 
 /// @throws std::invalid_argument if options.default_estimator is out of range.

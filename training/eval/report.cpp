@@ -108,7 +108,8 @@ void WriteFoldsCsv(const std::filesystem::path& path, const EvalSummary& summary
     out << "subject,frames,prr,non_gesture_recall,move_to_recall,point_to_recall,tsr,"
            "tsr_end_to_end,tsr_frames,large_default_deg,small_default_deg,large_hmm_deg,"
            "small_hmm_deg,large_head_hand_deg,small_head_hand_deg,cursor_error_cm,cursor_frames,"
-           "guidance_error_m,guidance_frames,delay_s,onsets,missed_onsets,train_s,test_s\n";
+           "guidance_error_m,guidance_frames,delay_s,onsets,missed_onsets,hand_accuracy,train_s,"
+           "test_s\n";
     for (const auto& f : summary.folds) {
       const Metrics& m = f.metrics;
       const auto& d = m.direction_error_deg;
@@ -198,7 +199,8 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
   md << "| guidance_error_m | " << Num(m.guidance_error_m) << " (" << m.guidance_frames
      << " frames) | |\n";
   md << "| delay_s (median) | " << Num(m.delay_s) << " (" << m.onsets << " onsets, "
-     << m.missed_onsets << " never decided point_to) | |\n\n";
+     << m.missed_onsets << " never decided point_to) | |\n";
+  md << "| pointing hand chosen right (diagnostic) | " << Pct(m.hand_accuracy) << " | |\n\n";
 
   md << "## Confusion (rows = truth, row-normalised)\n\n| truth \\ decided | non_gesture | "
         "move_to | point_to | frames |\n|---|---|---|---|---|\n";
@@ -248,7 +250,8 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
     md << "![Confusion matrix (paper Table 3)](confusion.png)\n\n";
     md << "![Log-likelihood trace (paper Fig. 16)](likelihood_trace.png)\n\n";
   } else {
-    md << "Not drawn (" << plots.message << "). Draw them with `python3 training/eval/plots.py "
+    md << "Not drawn (" << plots.message
+       << "). Draw them with `/usr/bin/python3 training/eval/plots.py "
        << "REPORT_DIR`.\n\n";
   }
   md << "Tables: `folds.csv` (per subject), `confusion.csv`, `per_direction.csv` (Fig. 15), "
@@ -281,9 +284,12 @@ ReportSummary WriteReport(const std::filesystem::path& dir, const EvalSummary& s
     if (!std::filesystem::exists(script)) {
       result.message = script.string() + " not found";
     } else {
-      const std::string command = ShellQuote(report_options.python) + " " +
-                                  ShellQuote(script.string()) + " " + ShellQuote(dir.string()) +
-                                  " 1>&2";
+      std::string python = report_options.python;
+      if (python.empty()) {
+        python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      }
+      const std::string command = ShellQuote(python) + " " + ShellQuote(script.string()) + " " +
+                                  ShellQuote(dir.string()) + " 1>&2";
       const int rc = std::system(command.c_str());
       if (rc == 0) {
         result.plots_drawn = true;

@@ -27,7 +27,9 @@ struct ReportOptions {
   bool plots = true;
   /// The plotting script; empty: POINTING_SOURCE_DIR/training/eval/plots.py.
   std::filesystem::path plot_script;
-  std::string python = "python3";
+  /// The interpreter; empty: /usr/bin/python3 (Debian's, which has python3-matplotlib) when it
+  /// exists, else python3 from PATH.
+  std::string python;
 };
 
 struct ReportSummary {

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
       "estimator reported as `default` and used for target selection, cursor and guidance")(
       "threads", po::value(&options.threads)->default_value(options.threads), "folds run at once")(
       "no-plots", po::bool_switch(&no_plots), "do not run plots.py")(
+      "python", po::value<std::string>(),
+      "Python interpreter for plots.py (default /usr/bin/python3)")(
       "quiet,q", po::bool_switch(&quiet), "warnings and errors only on stderr");
   try {
     po::variables_map vm;
@@ -69,6 +71,7 @@ int main(int argc, char** argv) {
     for (const auto& w : summary.warnings) spdlog::warn("{}", w);
     pointing::eval::ReportOptions report_options;
     report_options.plots = !no_plots;
+    if (vm.count("python")) report_options.python = vm["python"].as<std::string>();
     pointing::eval::WriteReport(report, summary, options, command_line, report_options);
     spdlog::info("{}", summary.BriefReport());
     spdlog::info("wrote {}/report.json and report.md", report);
