@@ -1,10 +1,14 @@
 // pointing-replay --source URI [--frames N] [--json]: runs a source through the capture stack
 // (pairing, rectification when calibrated, depth) and prints its statistics on stdout.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -30,6 +34,27 @@ cv::Rect ParseRoi(const std::string& text) {
   return r;
 }
 
+/// README command (1): without --source, the shipped sample (data/sample: a take, or a dataset
+/// whose first take with images is replayed), as fast as possible.
+std::string DefaultSource() {
+  namespace fs = std::filesystem;
+  const fs::path sample = fs::path(POINTING_SOURCE_DIR) / "data" / "sample";
+  if (fs::exists(sample / "frames.csv")) return "recording:" + sample.string() + "?realtime=0";
+  if (fs::is_directory(sample)) {
+    std::vector<fs::path> takes;
+    for (const auto& subject : fs::directory_iterator(sample)) {
+      if (!subject.is_directory()) continue;
+      for (const auto& take : fs::directory_iterator(subject.path())) {
+        if (fs::exists(take.path() / "frames.csv")) takes.push_back(take.path());
+      }
+    }
+    std::sort(takes.begin(), takes.end());
+    if (!takes.empty()) return "recording:" + takes.front().string() + "?realtime=0";
+  }
+  throw std::runtime_error("no --source given and no shipped sample take with images under " +
+                           sample.string());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,8 +68,9 @@ int main(int argc, char** argv) {
     po::options_description desc(
         "pointing-replay: run a source through capture (pairing, rectification, depth) and "
         "print statistics\nOptions");
-    desc.add_options()("help,h", "show this help")("source", po::value(&uri)->required(),
-                                                   "source URI (docs/capture.md)")(
+    desc.add_options()("help,h", "show this help")(
+        "source", po::value(&uri),
+        "source URI (docs/capture.md); default: the shipped sample under data/sample")(
         "frames", po::value(&max_frames), "stop after N frames")(
         "calibration", po::value(&calibration_file),
         "calibration.yml (default: the take's own, if any)")(
@@ -64,6 +90,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     po::notify(vm);
+    if (uri.empty()) {
+      uri = DefaultSource();
+      spdlog::info("no --source: replaying the shipped sample {}", uri);
+    }
     if (depth != "none" && depth != "bm" && depth != "sgbm") {
       throw po::error("--depth '" + depth + "': expected none, bm or sgbm");
     }
