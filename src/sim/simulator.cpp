@@ -38,7 +38,6 @@ bool SimulatorOptions::IsValid(std::string* why) const {
   if (!markers && cascade_takes == 0) return fail("nothing to simulate: no markers and no takes");
   if (image_format != "png" && image_format != "jpg")
     return fail("unknown --image-format '" + image_format + "' (expected png or jpg)");
-  if (render) return fail("--render: the renderer is not in this build yet");
   if (tracking.disparity_sigma_px < 0 || tracking.lateral_sigma_px < 0)
     return fail("noise sigmas must be >= 0");
   return true;
@@ -221,11 +220,4 @@ SimulationSummary Simulator::Write(const std::filesystem::path& root) const {
   return summary;
 }
 
-}  // namespace pointing::sim
-
-namespace pointing::sim {
-void Simulator::RenderTake(const std::filesystem::path&, const SimulatedTake&,
-                           dataset::Take*) const {
-  throw std::logic_error("rendering is not in this build yet");
-}
 }  // namespace pointing::sim
