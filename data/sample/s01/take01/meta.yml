@@ -1,0 +1,9 @@
+subject: s01
+fps: 10
+handedness: right
+height_m: 1.7250000000000001
+generator: pointing-sim
+noise: tracker
+resolution: 320x240
+seed: 3
+session: cascade
