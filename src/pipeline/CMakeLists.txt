@@ -15,3 +15,11 @@ endif()
 add_executable(pointing-recognize tools/pointing-recognize.cpp)
 target_link_libraries(pointing-recognize PRIVATE pointing::pipeline pointing::dataset pointing::common
   Boost::program_options spdlog::spdlog)
+
+# The onboard process: source -> tracker -> cascade -> recognizer -> events.
+if(TARGET pointing_track AND TARGET pointing_hmm)
+  add_executable(pointing-robot tools/pointing-robot.cpp)
+  target_link_libraries(pointing-robot PRIVATE pointing::pipeline pointing::track pointing::detect
+    pointing::capture pointing::dataset pointing::common Boost::program_options spdlog::spdlog
+    ${OpenCV_LIBS})
+endif()

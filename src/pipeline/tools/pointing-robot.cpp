@@ -1,0 +1,362 @@
+// pointing-robot: the onboard process. A stereo (or RGB-D) source -> BodyTracker -> cascade
+// (stage 1 + stage 2) -> direction -> task -> JSON Lines events on stdout, a file or UDP.
+//
+//   pointing-robot                                   # replays the shipped sample data/sample/
+//   pointing-robot --source aravis:ID1,ID2 --calibration calib.yml --scene room.yml
+//                  --events udp://127.0.0.1:9000
+//
+// Logs go to stderr; the event sink gets the events only. SIGINT / SIGTERM stop it cleanly with
+// a summary (frames, fps, events per type).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "capture/calibration.h"
+#include "capture/stereo_source.h"
+#include "common/check.h"
+#include "dataset/io.h"
+#include "pipeline/cascade_provider.h"
+#include "pipeline/config.h"
+#include "pipeline/recognizer.h"
+#include "pipeline/sinks.h"
+#include "track/body_tracker.h"
+
+namespace fs = std::filesystem;
+namespace po = boost::program_options;
+using namespace pointing;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+// The first take (a folder with frames.csv) under `root`, in name order.
+std::optional<fs::path> FirstImageTake(const fs::path& root) {
+  if (fs::exists(root / "frames.csv")) return root;
+  std::vector<fs::path> takes;
+  if (!fs::is_directory(root)) return std::nullopt;
+  for (const auto& subject : fs::directory_iterator(root)) {
+    if (!subject.is_directory()) continue;
+    for (const auto& take : fs::directory_iterator(subject.path())) {
+      if (fs::exists(take.path() / "frames.csv")) takes.push_back(take.path());
+    }
+  }
+  if (takes.empty()) return std::nullopt;
+  return *std::min_element(takes.begin(), takes.end());
+}
+
+// A recording's scene: its own scene.yml, else the dataset's two levels up.
+std::optional<fs::path> SceneBeside(const fs::path& take) {
+  for (const fs::path& p : {take / "scene.yml", take.parent_path().parent_path() / "scene.yml"}) {
+    if (fs::exists(p)) return p;
+  }
+  return std::nullopt;
+}
+
+detect::StereoCamera CameraOf(const capture::StereoCalibration& calibration,
+                              const capture::Rectification& rectification) {
+  detect::StereoCamera camera;
+  camera.focal_px = rectification.focal_px;
+  camera.cx = rectification.principal_point.x;
+  camera.cy = rectification.principal_point.y;
+  camera.baseline_m = rectification.baseline_m;
+  camera.width = calibration.image_width;
+  camera.height = calibration.image_height;
+  return camera;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * v.size())))];
+}
+
+// Draws the tracked parts, the ray, the phase likelihoods and the task on the left image.
+class Overlay {
+ public:
+  Overlay(const detect::StereoCamera& camera, const dataset::Scene& scene)
+      : camera_(camera), scene_(scene) {}
+
+  void Draw(const track::BodyState& body, const pipeline::RecognizedFrame& frame, cv::Mat* image) {
+    auto pixel = [&](const Eigen::Vector3d& p) -> std::optional<cv::Point> {
+      if (p.z() <= 0.05) return std::nullopt;
+      const Eigen::Vector2d uv = camera_.Project(p);
+      return cv::Point(static_cast<int>(std::lround(uv.x())),
+                       static_cast<int>(std::lround(uv.y())));
+    };
+    const int scale = std::max(1, image->cols / 320);
+    for (const auto& object : scene_.objects) {
+      if (auto c = pixel(object.center)) {
+        cv::drawMarker(*image, *c, {200, 200, 200}, cv::MARKER_TILTED_CROSS, 6 * scale, 1);
+      }
+    }
+    const std::pair<const track::PartState*, cv::Scalar> parts[] = {
+        {&body.head, {0, 255, 255}},
+        {&body.left_hand, {255, 0, 0}},
+        {&body.right_hand, {0, 0, 255}}};
+    for (const auto& [part, colour] : parts) {
+      if (!part->observed()) continue;
+      if (auto c = pixel(part->p_camera)) cv::circle(*image, *c, 6 * scale, colour, 2);
+    }
+    if (frame.ray_camera) {
+      // The ray from its origin to 5 m, clipped in front of the camera.
+      std::optional<cv::Point> previous;
+      for (double t = 0.0; t <= 5.0; t += 0.1) {
+        const auto c = pixel(frame.ray_camera->At(t));
+        if (c && previous) cv::line(*image, *previous, *c, {0, 255, 0}, scale);
+        previous = c;
+      }
+    }
+    static constexpr const char* kPhases[] = {"non_gesture", "move_to", "point_to"};
+    if (frame.estimate.log_likelihoods) {
+      const auto& ll = *frame.estimate.log_likelihoods;
+      const double best = *std::max_element(ll.begin(), ll.end());
+      for (int i = 0; i < 3; ++i) {
+        // Bar length: likelihood relative to the best window, on a log scale over 20 nats.
+        const double rel = std::clamp(1.0 + (ll[i] - best) / 20.0, 0.0, 1.0);
+        const int y = 12 * scale * (i + 1);
+        cv::rectangle(*image, {4, y - 8 * scale}, {4 + static_cast<int>(60 * scale * rel), y},
+                      {0, 200, 0}, cv::FILLED);
+        cv::putText(*image, kPhases[i], {70 * scale, y}, cv::FONT_HERSHEY_PLAIN, 0.7 * scale,
+                    {255, 255, 255}, 1);
+      }
+    }
+    std::string text = kPhases[static_cast<int>(frame.estimate.phase)];
+    if (frame.task && frame.estimate.phase != dataset::Phase::kNonGesture) {
+      if (const auto* target = frame.task->target()) {
+        text += "  target: " + target->id;
+      } else if (frame.task->cursor) {
+        text += "  cursor";
+      } else {
+        text += "  guidance";
+      }
+    }
+    cv::putText(*image, text, {4, image->rows - 6 * scale}, cv::FONT_HERSHEY_PLAIN, 0.8 * scale,
+                {255, 255, 255}, 1);
+  }
+
+ private:
+  detect::StereoCamera camera_;
+  const dataset::Scene& scene_;
+};
+
+int Run(int argc, char** argv) {
+  const fs::path source_dir = POINTING_SOURCE_DIR;
+  po::options_description desc(
+      "pointing-robot: the onboard pointing-gesture recognizer (events as JSON Lines)");
+  // clang-format off
+  desc.add_options()
+    ("help,h", "show this help")
+    ("source", po::value<std::string>(),
+     "source URI: recording:TAKE_DIR, video:L,R, v4l2:/dev/videoN[,..], aravis:ID1,ID2, rgbd:TAKE_DIR "
+     "(default: the shipped sample data/sample/)")
+    ("calibration", po::value<std::string>(), "calibration.yml (default: the source's own)")
+    ("models", po::value<std::string>()->default_value((source_dir / "models").string()),
+     "models folder (hemisphere.yml, spotting.yml)")
+    ("scene", po::value<std::string>(), "scene.yml (default: the recording's)")
+    ("config", po::value<std::string>(), "YAML onto the recognizer options (see --print-config)")
+    ("estimator", po::value<std::string>(), "direction estimator (overrides the config)")
+    ("events", po::value<std::string>()->default_value("stdout"), "stdout | FILE | udp://HOST:PORT")
+    ("frames", po::value<std::int64_t>()->default_value(0), "stop after N frames (0: all)")
+    ("realtime", po::value<int>()->default_value(0),
+     "file sources: 1 = replay at the recorded timestamps, 0 = as fast as possible")
+    ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the particle filters")
+    ("show", "show the overlay in an OpenCV window")
+    ("overlay", po::value<std::string>(), "write the overlay: FILE.mp4/.avi, or a folder for PNGs")
+    ("print-config", "print the effective recognizer options as YAML and exit")
+    ("verbose,v", "debug logging");
+  // clang-format on
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-robot"));
+  spdlog::set_level(vm.count("verbose") ? spdlog::level::debug : spdlog::level::info);
+
+  pipeline::RecognizerOptions options;
+  if (vm.count("config")) options = pipeline::LoadRecognizerOptions(vm["config"].as<std::string>());
+  if (vm.count("estimator")) options.estimator = vm["estimator"].as<std::string>();
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  if (vm.count("print-config")) {
+    std::cout << pipeline::ToYaml(options);
+    return 0;
+  }
+
+  // Source: the shipped sample unless told otherwise.
+  std::string uri;
+  std::optional<fs::path> recording;
+  if (vm.count("source")) {
+    uri = vm["source"].as<std::string>();
+    for (const char* scheme : {"recording:", "rgbd:"}) {
+      if (uri.rfind(scheme, 0) == 0) {
+        recording = fs::path(uri.substr(std::string(scheme).size()));
+        recording = fs::path(recording->string().substr(0, recording->string().find('?')));
+      }
+    }
+  } else {
+    recording = FirstImageTake(source_dir / "data" / "sample");
+    if (!recording)
+      throw FileError((source_dir / "data/sample").string(), "", "no recorded take found");
+    uri = "recording:" + recording->string();
+  }
+  capture::SourceOptions source_options;
+  source_options.realtime = vm["realtime"].as<int>() != 0;
+  auto source = capture::OpenSource(uri, source_options);
+
+  std::optional<capture::StereoCalibration> calibration;
+  if (vm.count("calibration")) {
+    calibration = capture::LoadCalibration(vm["calibration"].as<std::string>());
+  } else {
+    calibration = source->calibration();
+  }
+  if (!calibration)
+    throw std::invalid_argument(source->Describe() + " has no calibration: give --calibration");
+
+  dataset::Scene scene;
+  if (vm.count("scene")) {
+    scene = dataset::ReadScene(vm["scene"].as<std::string>());
+  } else if (const auto path = recording ? SceneBeside(*recording) : std::nullopt) {
+    scene = dataset::ReadScene(*path);
+  } else {
+    spdlog::warn("no scene.yml: guidance only (give --scene)");
+  }
+
+  const capture::Rectification rectification = capture::ComputeRectification(*calibration);
+  const detect::StereoCamera camera = CameraOf(*calibration, rectification);
+  track::BodyTrackerOptions tracker_options;
+  tracker_options.seed = vm["seed"].as<std::uint64_t>();
+  track::BodyTracker tracker(camera, tracker_options);
+  pipeline::Recognizer recognizer(
+      scene, std::make_unique<pipeline::CascadePhaseProvider>(vm["models"].as<std::string>()),
+      options);
+  auto sink = pipeline::OpenSink(vm["events"].as<std::string>());
+  spdlog::info("{} -> {} ({}x{}, f={:.0f} px, baseline {:.3f} m, {} objects, estimator {})",
+               source->Describe(), sink->destination(), camera.width, camera.height,
+               camera.focal_px, camera.baseline_m, scene.objects.size(), options.estimator);
+
+  const bool show = vm.count("show") > 0;
+  std::string overlay_path = vm.count("overlay") ? vm["overlay"].as<std::string>() : "";
+  const bool overlay_video =
+      !overlay_path.empty() && (overlay_path.ends_with(".mp4") || overlay_path.ends_with(".avi"));
+  if (!overlay_path.empty() && !overlay_video) fs::create_directories(overlay_path);
+  cv::VideoWriter writer;
+  Overlay overlay(camera, scene);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const std::int64_t max_frames = vm["frames"].as<std::int64_t>();
+  capture::StereoFrame frame;
+  cv::Mat left, right, canvas;
+  std::vector<double> frame_ms;
+  std::int64_t frames = 0, timeouts = 0;
+  double last_time_s = -1e300;
+  const auto start = std::chrono::steady_clock::now();
+  while (!g_stop && (max_frames <= 0 || frames < max_frames)) {
+    const capture::SourceStatus status = source->Next(&frame);
+    if (status == capture::SourceStatus::kEndOfStream) break;
+    if (status == capture::SourceStatus::kTimeout) {
+      ++timeouts;
+      spdlog::warn("source timeout: {}", source->error());
+      continue;
+    }
+    if (status == capture::SourceStatus::kError)
+      throw std::runtime_error("source error: " + source->error());
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!rectification.identity && !frame.rgbd()) {
+      capture::Rectify(rectification, frame.left, frame.right, &left, &right);
+    } else {
+      left = frame.left;
+      right = frame.right;
+    }
+    track::FrameInput input;
+    input.frame = frame.sequence;
+    input.time_s = frame.time_s();
+    input.left = left;
+    input.right = right;
+    input.depth_mm = frame.depth_mm;
+    const track::BodyState body = tracker.Process(input);
+    dataset::TrackRow row = track::ToTrackRow(body);
+    if (row.time_s <= last_time_s) row.time_s = std::nextafter(last_time_s, 1e300);
+    last_time_s = row.time_s;
+    const pipeline::RecognizedFrame recognized = recognizer.Process(row);
+    for (const auto& event : recognized.events)
+      sink->Write(pipeline::ToJson(event, recognizer.X_robot_camera()));
+    frame_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ++frames;
+
+    if (show || !overlay_path.empty()) {
+      if (left.channels() == 1) {
+        cv::cvtColor(left, canvas, cv::COLOR_GRAY2BGR);
+      } else {
+        left.copyTo(canvas);
+      }
+      overlay.Draw(body, recognized, &canvas);
+      if (overlay_video) {
+        if (!writer.isOpened()) {
+          const int fourcc = overlay_path.ends_with(".avi")
+                                 ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                 : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+          if (!writer.open(overlay_path, fourcc, 10.0, canvas.size())) {
+            throw FileError(overlay_path, "", "cannot open the overlay video for writing");
+          }
+        }
+        writer.write(canvas);
+      } else if (!overlay_path.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(frame.sequence));
+        cv::imwrite((fs::path(overlay_path) / name).string(), canvas);
+      }
+      if (show) {
+        cv::imshow("pointing-robot", canvas);
+        if (cv::waitKey(1) == 27) g_stop = true;
+      }
+    }
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto summary = recognizer.summary();
+  const auto& stats = source->stats();
+  spdlog::info(
+      "{} frames in {:.2f} s ({:.1f} frames/s wall; processing median {:.2f} ms, p99 {:.2f} ms){}",
+      frames, wall_s, wall_s > 0 ? frames / wall_s : 0.0, Quantile(frame_ms, 0.5),
+      Quantile(frame_ms, 0.99), g_stop ? " (stopped by signal)" : "");
+  spdlog::info(
+      "events: {} phase, {} target_selected, {} guidance, {} cursor; sink {}: {} written, {} "
+      "dropped",
+      summary.events.phase, summary.events.target_selected, summary.events.guidance,
+      summary.events.cursor, sink->destination(), sink->stats().written, sink->stats().dropped);
+  spdlog::info("source: {} pairs, {} unpaired, {} dropped, {} timeouts; tracker: {}", stats.pairs,
+               stats.unpaired_left + stats.unpaired_right, stats.dropped, timeouts,
+               tracker.summary().BriefReport());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "pointing-robot: " << e.what() << "\n";
+    return 2;
+  }
+}
