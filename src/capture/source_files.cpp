@@ -1,5 +1,6 @@
 // File sources: recording: and rgbd: (a take's frames.csv), video: (OpenCV VideoCapture).
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
@@ -59,13 +60,12 @@ class TakeSource final : public SourceBase {
     const dataset::FrameRow& row = index_.rows[next_++];
     const fs::path first = dir_ / row.first;
     const fs::path second = dir_ / row.second;
-    frame->left = cv::imread(first.string(), cv::IMREAD_UNCHANGED);
-    if (frame->left.empty()) {
+    cv::Mat& other = rgbd_ ? frame->depth_mm : frame->right;
+    if (!ReadImage(first, &frame->left)) {
       ++stats_.dropped;
       return Fail(first.string() + ": cannot read image (frame " + std::to_string(row.frame) + ")");
     }
-    cv::Mat other = cv::imread(second.string(), cv::IMREAD_UNCHANGED);
-    if (other.empty()) {
+    if (!ReadImage(second, &other)) {
       ++stats_.dropped;
       return Fail(second.string() + ": cannot read image (frame " + std::to_string(row.frame) +
                   ")");
@@ -81,14 +81,12 @@ class TakeSource final : public SourceBase {
         ++stats_.dropped;
         return Fail(second.string() + ": depth must be a 16-bit single-channel PNG (millimetres)");
       }
-      frame->depth_mm = std::move(other);
       frame->right.release();
     } else {
       if (other.type() != frame->left.type()) {
         ++stats_.dropped;
         return Fail(second.string() + ": pixel type differs from " + first.string());
       }
-      frame->right = std::move(other);
       frame->depth_mm.release();
     }
     frame->left_time_s = frame->right_time_s = row.time_s;
@@ -96,6 +94,21 @@ class TakeSource final : public SourceBase {
     if (realtime_) clock_.WaitFor(row.time_s);
     CountPair(*frame);
     return SourceStatus::kFrame;
+  }
+
+  /// Decodes into `image`, reusing its buffer (and the file buffer) when sizes repeat.
+  bool ReadImage(const fs::path& path, cv::Mat* image) {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) return false;
+    std::fseek(f, 0, SEEK_END);
+    const long size = std::ftell(f);
+    std::fseek(f, 0, SEEK_SET);
+    bytes_.resize(size > 0 ? static_cast<std::size_t>(size) : 0);
+    const bool ok = size > 0 && std::fread(bytes_.data(), 1, bytes_.size(), f) == bytes_.size();
+    std::fclose(f);
+    if (!ok) return false;
+    cv::imdecode(bytes_, cv::IMREAD_UNCHANGED, image);
+    return !image->empty();
   }
 
   std::string Describe() const override {
@@ -112,6 +125,7 @@ class TakeSource final : public SourceBase {
   std::size_t next_ = 0;
   std::optional<StereoCalibration> calibration_;
   ReplayClock clock_;
+  std::vector<uchar> bytes_;
 };
 
 /// One video file read by OpenCV; timestamps are frame / fps.

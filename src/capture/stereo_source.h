@@ -109,7 +109,8 @@ class StereoSource {
  public:
   virtual ~StereoSource() = default;
 
-  /// Fills `frame` (its buffers are reused when sizes match) and returns kFrame, or says why
+  /// Fills `frame` (its image buffers may be reused and overwritten: clone() images you keep
+  /// past the next call) and returns kFrame, or says why
   /// not. After kEndOfStream every call returns kEndOfStream. kTimeout: no pair within
   /// `timeout_s`; the source may deliver again later. kError: see error().
   virtual SourceStatus Next(StereoFrame* frame) = 0;
