@@ -455,7 +455,8 @@ struct Renderer::Impl {
                 // The photo carries the face's own shading: light it as one surface facing
                 // the head's forward direction, so shading is not applied twice.
                 if (photo > 0) {
-                  normal = ((1 - photo) * normal + photo * pose.R_head.col(2).cast<float>()).normalized();
+                  normal = ((1 - photo) * normal + photo * pose.R_head.col(2).cast<float>())
+                               .normalized();
                 }
                 break;
               }

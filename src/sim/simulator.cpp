@@ -35,6 +35,8 @@ bool SimulatorOptions::IsValid(std::string* why) const {
     return fail("unknown --resolution '" + resolution + "' (expected 320x240 or 640x480)");
   if (cascade_takes < 0) return fail("--takes must be >= 0");
   if (gestures_per_take < 0) return fail("--gestures-per-take must be >= 0");
+  if (take_prefix.empty() || take_prefix.find_first_of("/\\.") != std::string::npos)
+    return fail("--take-prefix must be a plain folder name prefix");
   if (!markers && cascade_takes == 0) return fail("nothing to simulate: no markers and no takes");
   if (image_format != "png" && image_format != "jpg")
     return fail("unknown --image-format '" + image_format + "' (expected png or jpg)");
@@ -88,8 +90,9 @@ std::vector<TakeScript> Simulator::Scripts() const {
       }
     }
     for (int c = 0; c < options_.cascade_takes; ++c) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "cascade_%02d", c + 1);
+      char number[16];
+      std::snprintf(number, sizeof(number), "%02d", c + 1);
+      const std::string name = options_.take_prefix + number;
       const std::uint64_t seed =
           DeriveSeed(options_.seed, {0x43415343ULL /*CASC*/, i, static_cast<std::uint64_t>(c)});
       scripts.push_back(

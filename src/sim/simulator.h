@@ -25,6 +25,7 @@ struct SimulatorOptions {
   bool markers = true;         ///< stage-1 marker sessions (paper: 2,004 gestures for 12 people)
   int cascade_takes = 2;       ///< stage-2 takes per subject
   int gestures_per_take = 10;  ///< gestures per stage-2 take (12 x 2 x 10 = the paper's 240)
+  std::string take_prefix = "cascade_";  ///< stage-2 take folders: <prefix>01, <prefix>02, ...
   bool joints = false;  ///< tracks.csv also gets noisy shoulders and elbows (skeleton tracker)
   bool noise = true;    ///< false: tracks.csv is the truth
   bool render = false;  ///< write images, masks, frames.csv, calibration.yml

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
@@ -95,8 +96,11 @@ TEST(Renderer, HaarFindsTheFrontalFaceAt640x480UpTo3m) {
   const StereoCameraModel camera = StereoCameraModel::ForResolution(640, 480);
   const auto subjects = MakeSubjects(12, 1);
   int found = 0, tried = 0;
+  std::unique_ptr<Renderer> renderer;
   for (const Subject& base : subjects) {
-    Renderer renderer(world, camera, RenderOptions{}, 17 + base.index);  // lighting per subject
+    // Four lightings (a renderer per three subjects: 640x480 backgrounds are costly to cast).
+    if (base.index % 3 == 0)
+      renderer = std::make_unique<Renderer>(world, camera, RenderOptions{}, 17 + base.index);
     for (double z : {2.0, 2.5, 3.0}) {
       Subject s = base;
       s.home_xz = Eigen::Vector2d(0.0, z);
@@ -105,9 +109,9 @@ TEST(Renderer, HaarFindsTheFrontalFaceAt640x480UpTo3m) {
       still.idle_action_probability = 0;
       TakeScript script = MakeCascadeTake(world, s, "frontal", 0, 1, still);
       const BodyPose pose = EvaluatePose(script, 0.5);
-      renderer.SetSubject(s);
+      renderer->SetSubject(s);
       RenderedFrame frame;
-      renderer.Render(pose, &frame);
+      renderer->Render(pose, &frame);
       cv::Mat gray;
       cv::cvtColor(frame.left, gray, cv::COLOR_BGR2GRAY);
       std::vector<cv::Rect> faces;

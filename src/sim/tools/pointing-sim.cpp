@@ -40,8 +40,10 @@ int main(int argc, char** argv) {
         "takes", po::value(&options.cascade_takes)->default_value(2),
         "stage-2 (cascade) takes per subject")(
         "gestures-per-take", po::value(&options.gestures_per_take)->default_value(10),
-        "gestures per stage-2 take")("no-markers", po::bool_switch(&no_markers),
-                                     "skip the stage-1 marker sessions")(
+        "gestures per stage-2 take")("take-prefix",
+                                     po::value(&options.take_prefix)->default_value("cascade_"),
+                                     "stage-2 take folder prefix (<prefix>01, ...)")(
+        "no-markers", po::bool_switch(&no_markers), "skip the stage-1 marker sessions")(
         "joints", po::bool_switch(&options.joints),
         "tracks.csv also gets noisy shoulders/elbows (skeleton tracker)")(
         "no-noise", po::bool_switch(&no_noise), "tracks.csv = truth (no tracker noise)")(
