@@ -10,6 +10,8 @@
 
 #include "capture/calibration.h"
 #include "capture/depth.h"
+#include "capture/stereo_source.h"
+#include "capture/take_writer.h"
 
 namespace {
 
@@ -102,5 +104,39 @@ void BM_DisparityToDepth(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DisparityToDepth)->Unit(benchmark::kMillisecond);
+
+/// recording: replay as fast as possible of a 640x480 grey take (PNG level 1): the decode cost
+/// per stereo frame.
+void BM_RecordingReplay(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "pointing_capture_bench_take";
+  std::filesystem::remove_all(dir);
+  const Pair p = AloeAt(640, 480);
+  {
+    TakeWriter writer(dir);
+    for (int i = 0; i < 20; ++i) {
+      StereoFrame f;
+      f.left = p.left;
+      f.right = p.right;
+      f.left_time_s = f.right_time_s = i / 30.0;
+      writer.Write(f);
+    }
+    writer.Finish(std::nullopt);
+  }
+  auto source = OpenSource("recording:" + dir.string() + "?realtime=0");
+  StereoFrame frame;
+  for (auto _ : state) {
+    if (source->Next(&frame) != SourceStatus::kFrame) {
+      state.PauseTiming();
+      source = OpenSource("recording:" + dir.string() + "?realtime=0");
+      state.ResumeTiming();
+      source->Next(&frame);
+    }
+    benchmark::DoNotOptimize(frame.left.data);
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_RecordingReplay)->Unit(benchmark::kMillisecond);
 
 }  // namespace
