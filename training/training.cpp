@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -146,17 +148,28 @@ std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
 void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
                      const std::shared_ptr<const hmm::HemisphereModel>& stage1,
                      const hmm::SpottingOptions& options,
-                     std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount>* windows) {
+                     std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount>* windows,
+                     bool whole_windows_only) {
   if (!take.labels) return;
   const auto labels = LabelsByFrame(take);
   hmm::CascadeOptions co;
   co.body = body;
   hmm::Cascade cascade(stage1, nullptr, co, options);
+  // Time of the latest phase change (or unlabelled frame) seen so far.
+  double segment_start_s = -std::numeric_limits<double>::infinity();
+  std::optional<dataset::Phase> previous;
+  const double window_s = options.window_frames() / options.model_fps;
   for (const auto& row : take.tracks) {
     hmm::CascadeOutput out = cascade.Process(ToBodyFrame(row));
     const auto it = labels.find(row.frame);
-    if (!out.window || it == labels.end()) continue;
-    (*windows)[static_cast<int>(ToPhase(it->second->phase))].push_back(std::move(*out.window));
+    const std::optional<dataset::Phase> phase =
+        it == labels.end() ? std::nullopt : std::optional(it->second->phase);
+    if (phase != previous) segment_start_s = row.time_s;
+    previous = phase;
+    if (!out.window || !phase) continue;
+    // The window's first sample lies window_s before this frame (its velocity one step more).
+    if (whole_windows_only && row.time_s - window_s < segment_start_s - 1e-6) continue;
+    (*windows)[static_cast<int>(ToPhase(*phase))].push_back(std::move(*out.window));
   }
 }
 
@@ -224,7 +237,8 @@ Models Train(const dataset::Dataset& data, const TrainOptions& options, Training
 
   std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount> windows;
   for (const auto* t : takes) {
-    SpottingWindows(*t, BodyOptionsFor(data, *t, options), stage1, options.spotting, &windows);
+    SpottingWindows(*t, BodyOptionsFor(data, *t, options), stage1, options.spotting, &windows,
+                    options.whole_windows_only);
     tick();
   }
   if (options.max_windows_per_class > 0) {
@@ -237,8 +251,17 @@ Models Train(const dataset::Dataset& data, const TrainOptions& options, Training
       w = std::move(kept);
     }
   }
+  hmm::SpottingOptions spotting = options.spotting;
+  if (options.class_prior_from_data) {
+    std::array<double, hmm::kPhaseCount> frames{};
+    for (const auto* t : takes)
+      for (const auto& l : *t->labels) frames[static_cast<int>(l.phase)] += 1.0;
+    const double total = frames[0] + frames[1] + frames[2];
+    for (int c = 0; c < hmm::kPhaseCount; ++c)
+      spotting.log_prior[c] = std::log(std::max(frames[c], 1.0) / std::max(total, 1.0));
+  }
   auto stage2 = std::make_shared<const hmm::SpottingModel>(
-      hmm::SpottingModel::Train(windows, options.spotting, &s.spotting));
+      hmm::SpottingModel::Train(windows, spotting, &s.spotting));
   tick();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Models{stage1, stage2};

@@ -26,6 +26,12 @@ struct TrainOptions {
   /// Use meta.yml height_m / handedness as known facts (off: a robot does not know them).
   bool use_meta_height = false;
   bool use_meta_handedness = false;
+  /// Stage-2 training windows: true = only windows whose frames all carry the same phase (the
+  /// paper's isolated segments); false = every window, labelled by its last frame.
+  bool whole_windows_only = true;
+  /// Set the spotting log prior to log(share of labelled frames per phase) of the training takes
+  /// (a MAP decision); false keeps options.spotting.log_prior (zero: the paper's ML decision).
+  bool class_prior_from_data = true;
   /// At most this many stage-2 windows per class (an even stride over all of them) keep
   /// Baum-Welch fast on big corpora; 0 = no limit.
   int max_windows_per_class = 6000;
@@ -79,7 +85,8 @@ std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
 void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
                      const std::shared_ptr<const hmm::HemisphereModel>& stage1,
                      const hmm::SpottingOptions& options,
-                     std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount>* windows);
+                     std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount>* windows,
+                     bool whole_windows_only = true);
 
 /// Trains stage 1, then stage 2 on stage-1 outputs, from the selected takes. `progress` (may be
 /// empty) is called with (done, total) work units.

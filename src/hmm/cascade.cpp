@@ -29,7 +29,8 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
       body_(options.body),
       filter_(stage1_.get()),
       window_(stage2_ ? stage2_->options().model_fps : window.model_fps,
-              stage2_ ? stage2_->options().window_frames() : window.window_frames()),
+              stage2_ ? stage2_->options().window_frames() : window.window_frames(),
+              (stage2_ ? stage2_->options() : window).feature_dim() - 6),
       window_options_(stage2_ ? stage2_->options() : window) {
   window_options_.Validate();
   POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");
@@ -93,13 +94,17 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   const Eigen::Vector3d feature_arm =
       radius * (window_options_.input == SpottingInput::kPosterior ? step.posterior_direction_arm
                                                                    : step.direction_arm);
-  window_.Push(frame.time_s, feature_arm);
+  if (window_options_.observed_hand) {
+    window_.Push(frame.time_s, feature_arm, Eigen::VectorXd(observation_arm * radius));
+  } else {
+    window_.Push(frame.time_s, feature_arm);
+  }
   out.window = window_.Window();
   out.phase = last_.phase;
   out.log_likelihoods = last_.log_likelihoods;
   if (out.window && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(*out.window);
-    out.phase = SpottingModel::Classify(*out.log_likelihoods);
+    out.phase = stage2_->Classify(*out.log_likelihoods);
   } else if (!out.window) {
     out.phase = Phase::kNonGesture;
     out.log_likelihoods.reset();

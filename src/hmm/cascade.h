@@ -43,7 +43,7 @@ struct CascadeOutput {
   Phase phase = Phase::kNonGesture;  ///< eq. 6; non_gesture until a window is full
   /// log p(O | lambda_C) of the current window (index = Phase), nullopt until a window is full.
   std::optional<std::array<double, kPhaseCount>> log_likelihoods;
-  /// The 6 x window_frames features scored on this frame (training reads them).
+  /// The feature_dim x window_frames features scored on this frame (training reads them).
   std::optional<Sequence> window;
 };
 

@@ -76,22 +76,34 @@ double HemisphereGrid::AngleDeg(int i, int j) const {
   return AngleBetweenDeg(states_[i].direction_arm, states_[j].direction_arm);
 }
 
-Eigen::MatrixXd HemisphereModel::Transitions(const HemisphereGrid& grid,
-                                             const HemisphereOptions& options) {
-  POINTING_CHECK(options.transition_sigma_deg > 0, "transition_sigma_deg must be > 0");
-  POINTING_CHECK(options.transition_cutoff_deg >= 0, "transition_cutoff_deg must be >= 0");
+namespace {
+
+// The neighbour Gaussian g_ij (rows sum to 1), zero beyond the cutoff.
+Eigen::MatrixXd NeighbourGaussian(const HemisphereGrid& grid, const HemisphereOptions& options) {
   const int n = grid.size();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, n);
   const double s2 = options.transition_sigma_deg * options.transition_sigma_deg;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const double angle = grid.AngleDeg(i, j);
       if (angle <= options.transition_cutoff_deg + 1e-9)
-        a(i, j) = std::exp(-0.5 * angle * angle / s2);
+        g(i, j) = std::exp(-0.5 * angle * angle / s2);
     }
-    a.row(i) /= a.row(i).sum();
+    g.row(i) /= g.row(i).sum();
   }
-  return a;
+  return g;
+}
+
+}  // namespace
+
+Eigen::MatrixXd HemisphereModel::Transitions(const HemisphereGrid& grid,
+                                             const HemisphereOptions& options) {
+  POINTING_CHECK(options.transition_sigma_deg > 0, "transition_sigma_deg must be > 0");
+  POINTING_CHECK(options.transition_cutoff_deg >= 0, "transition_cutoff_deg must be >= 0");
+  POINTING_CHECK(options.jump_probability >= 0 && options.jump_probability < 1,
+                 "jump_probability must be in [0, 1)");
+  const double p = options.jump_probability;
+  return ((1.0 - p) * NeighbourGaussian(grid, options)).array() + p / grid.size();
 }
 
 HemisphereModel::HemisphereModel(const HemisphereOptions& options,
@@ -103,10 +115,15 @@ HemisphereModel::HemisphereModel(const HemisphereOptions& options,
   Eigen::VectorXd pi = Eigen::VectorXd::Zero(grid_.size());
   pi(grid_.lowermost()) = 1.0;  // paper: zero except for the lowermost state
   hmm_ = Hmm(pi, Transitions(grid_, options_), std::move(emissions));
+  const Eigen::MatrixXd g = NeighbourGaussian(grid_, options_);
   successors_.resize(grid_.size());
+  neighbour_weights_.resize(grid_.size());
   for (int i = 0; i < grid_.size(); ++i)
     for (int j = 0; j < grid_.size(); ++j)
-      if (hmm_.transition()(i, j) > 0) successors_[i].push_back(j);
+      if (g(i, j) > 0) {
+        successors_[i].push_back(j);
+        neighbour_weights_[i].push_back(g(i, j));
+      }
 }
 
 HemisphereModel HemisphereModel::Prior(const HemisphereOptions& options) {
@@ -210,6 +227,13 @@ HemisphereFilter::Step HemisphereFilter::Update(const Eigen::Vector3d& observati
         best = j;
       }
     }
+    // Outside the neighbourhood a_ij = p / N for every j, so the best jump is argmax_j b_j.
+    const double p = model_->options().jump_probability;
+    if (p > 0) {
+      Eigen::Index far = 0;
+      const double v = std::log(p / n) + log_b_.maxCoeff(&far);
+      if (v > best_v) best = static_cast<int>(far);
+    }
     state_ = best;
   }
 
@@ -217,11 +241,15 @@ HemisphereFilter::Step HemisphereFilter::Update(const Eigen::Vector3d& observati
   if (!started_) {
     predicted_ = hmm.initial();
   } else {
-    predicted_.setZero();
+    // predicted_j = sum_i f_i a_ij = (1 - p) sum_i f_i g_ij + p / N (the f_i sum to 1).
+    const double jump = model_->options().jump_probability;
+    predicted_.setConstant(jump / n);
     for (int i = 0; i < n; ++i) {
-      const double p = filtered_(i);
-      if (p <= 0) continue;
-      for (int j : model_->successors()[i]) predicted_(j) += p * hmm.transition()(i, j);
+      const double f = filtered_(i) * (1.0 - jump);
+      if (f <= 0) continue;
+      const auto& succ = model_->successors()[i];
+      const auto& w = model_->neighbour_weights()[i];
+      for (size_t k = 0; k < succ.size(); ++k) predicted_(succ[k]) += f * w[k];
     }
   }
   double max_log_b = -std::numeric_limits<double>::infinity();

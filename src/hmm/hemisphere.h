@@ -57,6 +57,10 @@ struct HemisphereOptions {
   /// a_ij = 0 beyond this angle (the paper keeps only neighbour transitions). 45 deg keeps the
   /// 8 grid neighbours (diagonals are at most 28 deg) and the 10 deg states around 90 deg.
   double transition_cutoff_deg = 45.0;
+  /// Probability of a jump to any state (spread evenly over all 101): a_ij = (1 - p) g_ij + p / N
+  /// with g the neighbour Gaussian above. The paper's model has p = 0; a small p lets eq. 3
+  /// leave a local optimum of the emissions and re-acquire the hand after a tracking jump.
+  double jump_probability = 1e-2;
   /// GMM components per state (paper: 2, for large and small gestures).
   int components = 2;
   /// Covariance floor of the per-state GMMs, (arm lengths)^2; 1e-3 = 3 cm on a 1 m arm.
@@ -107,14 +111,17 @@ class HemisphereModel {
   const HemisphereGrid& grid() const { return grid_; }
   const Hmm& hmm() const { return hmm_; }
   const HemisphereOptions& options() const { return options_; }
-  /// Non-zero successors of each state (the sparse structure of A).
+  /// Neighbours of each state within the cutoff (where the Gaussian part of A is non-zero).
   const std::vector<std::vector<int>>& successors() const { return successors_; }
+  /// The Gaussian part g_ij of A on those neighbours (each row sums to 1).
+  const std::vector<std::vector<double>>& neighbour_weights() const { return neighbour_weights_; }
 
  private:
   HemisphereGrid grid_;
   HemisphereOptions options_;
   Hmm hmm_;
   std::vector<std::vector<int>> successors_;
+  std::vector<std::vector<double>> neighbour_weights_;
 };
 
 /// The online filter over a HemisphereModel (one per tracked person).

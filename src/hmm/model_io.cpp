@@ -277,6 +277,7 @@ void SaveHemisphereModel(const std::filesystem::path& path, const HemisphereMode
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "transition_sigma_deg" << YAML::Value << o.transition_sigma_deg;
   e << YAML::Key << "transition_cutoff_deg" << YAML::Value << o.transition_cutoff_deg;
+  e << YAML::Key << "jump_probability" << YAML::Value << o.jump_probability;
   e << YAML::Key << "components" << YAML::Value << o.components;
   e << YAML::Key << "covariance_floor" << YAML::Value << o.covariance_floor;
   e << YAML::Key << "min_samples_per_state" << YAML::Value << o.min_samples_per_state;
@@ -310,6 +311,10 @@ HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
       r.Double(r.Get(on, "transition_sigma_deg", "options"), "options.transition_sigma_deg");
   o.transition_cutoff_deg =
       r.Double(r.Get(on, "transition_cutoff_deg", "options"), "options.transition_cutoff_deg");
+  o.jump_probability =
+      r.Double(r.Get(on, "jump_probability", "options"), "options.jump_probability");
+  if (!(o.jump_probability >= 0 && o.jump_probability < 1))
+    r.Fail("options.jump_probability", "expected a probability in [0, 1)");
   o.components = r.Int(r.Get(on, "components", "options"), "options.components");
   o.covariance_floor =
       r.Double(r.Get(on, "covariance_floor", "options"), "options.covariance_floor");
@@ -343,12 +348,16 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
   const SpottingOptions& o = model.options();
   YAML::Emitter e;
   Begin(e, "spotting_hmms");
-  e << YAML::Key << "features" << YAML::Value << YAML::Flow << YAML::BeginSeq << "p_outward_m"
-    << "p_up_m"
-    << "p_forward_m"
-    << "v_outward_mps"
-    << "v_up_mps"
-    << "v_forward_mps" << YAML::EndSeq;
+  e << YAML::Key << "features" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const char* f :
+       {"p_outward_m", "p_up_m", "p_forward_m", "v_outward_mps", "v_up_mps", "v_forward_mps"})
+    e << f;
+  if (o.observed_hand)
+    for (const char* f : {"hand_outward_m", "hand_up_m", "hand_forward_m"}) e << f;
+  e << YAML::EndSeq;
+  e << YAML::Key << "observed_hand" << YAML::Value << o.observed_hand;
+  e << YAML::Key << "log_prior" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.log_prior[0]
+    << o.log_prior[1] << o.log_prior[2] << YAML::EndSeq;
   e << YAML::Key << "input" << YAML::Value << InputName(o.input);
   e << YAML::Key << "model_fps" << YAML::Value << o.model_fps;
   e << YAML::Key << "window_s" << YAML::Value << o.window_s;
@@ -378,6 +387,13 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   } else {
     r.Fail("input", "expected 'state_mean' or 'posterior', found '" + input + "'");
   }
+  try {
+    o.observed_hand = r.Get(root, "observed_hand", "").as<bool>();
+  } catch (const YAML::Exception&) {
+    r.Fail("observed_hand", "expected true or false");
+  }
+  const Eigen::VectorXd prior = r.Vector(r.Get(root, "log_prior", ""), "log_prior", kPhaseCount);
+  for (int c = 0; c < kPhaseCount; ++c) o.log_prior[c] = prior(c);
   o.model_fps = r.Double(r.Get(root, "model_fps", ""), "model_fps");
   o.window_s = r.Double(r.Get(root, "window_s", ""), "window_s");
   o.covariance_floor = r.Double(r.Get(root, "covariance_floor", ""), "covariance_floor");
@@ -392,7 +408,7 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   std::array<Hmm, kPhaseCount> models;
   for (int c = 0; c < kPhaseCount; ++c) {
     const std::string name(PhaseName(static_cast<Phase>(c)));
-    models[c] = r.HmmBody(r.Get(classes, name, "classes"), "classes." + name, 6);
+    models[c] = r.HmmBody(r.Get(classes, name, "classes"), "classes." + name, o.feature_dim());
   }
   o.states = models[0].states();
   o.components = models[0].emissions()[0].components();

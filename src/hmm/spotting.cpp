@@ -34,6 +34,8 @@ void SpottingOptions::Validate() const {
   POINTING_CHECK(self_transition > 0 && self_transition < 1,
                  "SpottingOptions.self_transition must be in (0, 1)");
   POINTING_CHECK(max_iterations >= 0, "SpottingOptions.max_iterations must be >= 0");
+  for (double p : log_prior)
+    POINTING_CHECK(std::isfinite(p), "SpottingOptions.log_prior must be finite");
 }
 
 std::string SpottingTrainingSummary::BriefReport() const {
@@ -52,7 +54,9 @@ std::string SpottingTrainingSummary::BriefReport() const {
 SpottingModel::SpottingModel(const SpottingOptions& options, std::array<Hmm, kPhaseCount> models)
     : options_(options), models_(std::move(models)) {
   options_.Validate();
-  for (const Hmm& m : models_) POINTING_CHECK(m.dim() == 6, "spotting HMMs have 6D emissions");
+  for (const Hmm& m : models_)
+    POINTING_CHECK(m.dim() == options_.feature_dim(),
+                   "spotting HMMs must have feature_dim() (6, or 9 with observed_hand) dimensions");
 }
 
 SpottingModel SpottingModel::Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
@@ -88,25 +92,30 @@ std::array<double, kPhaseCount> SpottingModel::LogLikelihoods(const Sequence& wi
   return out;
 }
 
-Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelihoods) {
+Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelihoods) const {
   int best = 0;
+  const auto& prior = options_.log_prior;
   for (int c = 1; c < kPhaseCount; ++c)
-    if (log_likelihoods[c] > log_likelihoods[best]) best = c;
+    if (log_likelihoods[c] + prior[c] > log_likelihoods[best] + prior[best]) best = c;
   return static_cast<Phase>(best);
 }
 
-FeatureWindow::FeatureWindow(double model_fps, int window_frames)
-    : model_fps_(model_fps), window_frames_(window_frames) {
-  POINTING_CHECK(model_fps > 0 && window_frames >= 1,
-                 "FeatureWindow needs fps > 0 and frames >= 1");
+FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim)
+    : model_fps_(model_fps), window_frames_(window_frames), extra_dim_(extra_dim) {
+  POINTING_CHECK(model_fps > 0 && window_frames >= 1 && extra_dim >= 0,
+                 "FeatureWindow needs fps > 0, frames >= 1 and extra_dim >= 0");
 }
 
 void FeatureWindow::Reset() { history_.clear(); }
 
-void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm) {
-  if (!std::isfinite(time_s) || !position_arm.allFinite()) return;
+void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm,
+                         const Eigen::VectorXd& extra) {
+  POINTING_CHECK(extra.size() == extra_dim_, "FeatureWindow::Push: extra has the wrong size");
+  if (!std::isfinite(time_s) || !position_arm.allFinite() || !extra.allFinite()) return;
   if (!history_.empty() && time_s <= history_.back().first) return;
-  history_.emplace_back(time_s, position_arm);
+  Eigen::VectorXd v(3 + extra_dim_);
+  v << position_arm, extra;
+  history_.emplace_back(time_s, std::move(v));
   // Keep what the window needs (window_frames + 1 samples back) plus one bracketing sample.
   const double span = (window_frames_ + 1) / model_fps_;
   while (history_.size() > 2 && history_[1].first <= time_s - span) history_.pop_front();
@@ -120,7 +129,7 @@ std::optional<Sequence> FeatureWindow::Window() const {
   const double t_start = t_end - n * dt;
   constexpr double kSlack = 1e-6;  // seconds: timestamps written with finite precision
   if (history_.front().first > t_start + kSlack) return std::nullopt;
-  Eigen::Matrix3Xd p(3, n + 1);
+  Eigen::MatrixXd p(3 + extra_dim_, n + 1);
   size_t k = 0;
   for (int i = 0; i <= n; ++i) {
     const double t = t_start + i * dt;
@@ -134,10 +143,11 @@ std::optional<Sequence> FeatureWindow::Window() const {
       p.col(i) = (1.0 - w) * p0 + w * p1;
     }
   }
-  Sequence features(6, n);
+  Sequence features(6 + extra_dim_, n);
   for (int i = 0; i < n; ++i) {
-    features.block<3, 1>(0, i) = p.col(i + 1);
-    features.block<3, 1>(3, i) = (p.col(i + 1) - p.col(i)) * model_fps_;
+    features.block<3, 1>(0, i) = p.block<3, 1>(0, i + 1);
+    features.block<3, 1>(3, i) = (p.block<3, 1>(0, i + 1) - p.block<3, 1>(0, i)) * model_fps_;
+    if (extra_dim_ > 0) features.col(i).tail(extra_dim_) = p.col(i + 1).tail(extra_dim_);
   }
   return features;
 }

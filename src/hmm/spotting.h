@@ -1,10 +1,13 @@
 // Stage 2 of the cascade (paper section 5.2): three left-right HMMs (Non_Gesture, Move_To,
 // Point_To), 3 states x 2 Gaussians each, scored on a fixed-length window of stage-1 features.
 //
-// Features (one 6D column per window frame), in the arm frame of hemisphere.h (body-centred and
+// Features (one column per window frame), in the arm frame of hemisphere.h (body-centred and
 // mirrored for a left hand): the stage-1 mapped hand relative to the pointing shoulder p_t
 // (metres, eq. 4) and its velocity v_t = (p_t - p_(t-1)) * model_fps (m/s, eq. 5 divided by the
-// frame period). The window is defined in seconds and resampled onto the model's own rate, so a
+// frame period): 6D, the paper's features. With SpottingOptions::observed_hand the observed
+// (tracked) hand relative to the shoulder, metres, follows as 3 more rows (9D): the mapped hand
+// lies on the hemisphere and so cannot tell a hand held at the chest or the head from a pointing
+// one. The window is defined in seconds and resampled onto the model's own rate, so a
 // model trained at 10 frames/s scores 30 or 50 frames/s input on the same time grid.
 #pragma once
 
@@ -44,7 +47,15 @@ struct SpottingOptions {
   int max_iterations = 50;       ///< Baum-Welch
   double tolerance = 1e-5;       ///< Baum-Welch gain per frame, nats
   std::uint64_t seed = 1;        ///< k-means initialisation
+  /// Per-class log prior added to the window log-likelihoods before the argmax (index = Phase).
+  /// Zero = the paper's maximum-likelihood decision (eq. 6); training can set the log of each
+  /// class's share of labelled frames (a maximum a-posteriori decision).
+  std::array<double, 3> log_prior{0.0, 0.0, 0.0};
+  /// Append the observed hand (3 rows) to the paper's 6 features; see the file comment.
+  bool observed_hand = true;
 
+  /// Rows of a feature column: 6, or 9 with observed_hand.
+  int feature_dim() const { return observed_hand ? 9 : 6; }
   /// Window length in model frames: round(window_s * model_fps), at least 2.
   int window_frames() const;
   /// @throws std::invalid_argument naming the first bad field.
@@ -60,9 +71,9 @@ struct SpottingTrainingSummary {
 class SpottingModel {
  public:
   SpottingModel() = default;
-  /// @throws std::invalid_argument unless each HMM has 6D emissions.
+  /// @throws std::invalid_argument unless each HMM has options.feature_dim() dimensions.
   SpottingModel(const SpottingOptions& options, std::array<Hmm, kPhaseCount> models);
-  /// Baum-Welch on isolated windows per class (index = Phase), each a 6 x window_frames Sequence.
+  /// Baum-Welch on isolated windows per class (index = Phase), each feature_dim x window_frames.
   /// @throws std::invalid_argument if a class has no window.
   static SpottingModel Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
                              const SpottingOptions& options,
@@ -72,8 +83,8 @@ class SpottingModel {
   const std::array<Hmm, kPhaseCount>& models() const { return models_; }
   /// log p(O | lambda_C) for each class (eq. 7-8).
   std::array<double, kPhaseCount> LogLikelihoods(const Sequence& window) const;
-  /// C_max = argmax_C p(O | lambda_C) (eq. 6).
-  static Phase Classify(const std::array<double, kPhaseCount>& log_likelihoods);
+  /// C_max = argmax_C p(O | lambda_C) + log_prior_C (eq. 6 when the prior is zero).
+  Phase Classify(const std::array<double, kPhaseCount>& log_likelihoods) const;
 
  private:
   SpottingOptions options_;
@@ -84,12 +95,14 @@ class SpottingModel {
 /// latest pushed time; samples at t_end - k / model_fps are interpolated linearly in time.
 class FeatureWindow {
  public:
-  FeatureWindow(double model_fps, int window_frames);
+  /// `extra_dim` rows (interpolated, no velocity) follow the 6 position/velocity rows.
+  FeatureWindow(double model_fps, int window_frames, int extra_dim = 0);
   void Reset();
-  /// Appends one stage-1 position (arm frame, metres). Times must increase; a time that does not
-  /// (a repeated frame) replaces nothing and is ignored.
-  void Push(double time_s, const Eigen::Vector3d& position_arm);
-  /// 6 x window_frames features, or nullopt while the history is shorter than the window.
+  /// Appends one stage-1 position (arm frame, metres) and the extra rows. Times must increase; a
+  /// time that does not (a repeated frame) and non-finite values are ignored.
+  void Push(double time_s, const Eigen::Vector3d& position_arm,
+            const Eigen::VectorXd& extra = Eigen::VectorXd());
+  /// (6 + extra_dim) x window_frames features, or nullopt while the history is too short.
   std::optional<Sequence> Window() const;
   double model_fps() const { return model_fps_; }
   int window_frames() const { return window_frames_; }
@@ -97,7 +110,9 @@ class FeatureWindow {
  private:
   double model_fps_;
   int window_frames_;
-  std::deque<std::pair<double, Eigen::Vector3d>> history_;
+  int extra_dim_;
+  // time, then [position (3), extra]
+  std::deque<std::pair<double, Eigen::VectorXd>> history_;
 };
 
 }  // namespace pointing::hmm

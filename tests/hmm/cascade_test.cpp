@@ -69,9 +69,11 @@ TEST(Cascade, MappedHandLiesOnTheShoulderSphere) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
   Cascade c(stage1, nullptr);
   for (int i = 0; i < 20; ++i) {
-    const CascadeOutput out = c.Process(Person(0.1 * i, Eigen::Vector3d(-0.3, -0.1 - 0.02 * i, 2.6)));
+    const CascadeOutput out =
+        c.Process(Person(0.1 * i, Eigen::Vector3d(-0.3, -0.1 - 0.02 * i, 2.6)));
     ASSERT_TRUE(out.body && out.mapped_hand_camera);
-    EXPECT_NEAR((*out.mapped_hand_camera - out.body->shoulder_camera).norm(), out.body->arm_length_m, 1e-9);
+    EXPECT_NEAR((*out.mapped_hand_camera - out.body->shoulder_camera).norm(),
+                out.body->arm_length_m, 1e-9);
     EXPECT_NEAR((*out.mapped_hand_posterior_camera - out.body->shoulder_camera).norm(),
                 out.body->arm_length_m, 1e-9);
   }

@@ -32,10 +32,11 @@ TEST(GaussianMixture, RejectsNonPositiveDefiniteCovariance) {
   EXPECT_THROW(GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d::Zero()}, {cov},
                                CovarianceType::kFull),
                std::invalid_argument);
-  EXPECT_THROW(GaussianMixture(Eigen::Vector2d(0.5, 0.6), {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()},
-                               {Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()},
-                               CovarianceType::kFull),
-               std::invalid_argument);
+  EXPECT_THROW(
+      GaussianMixture(Eigen::Vector2d(0.5, 0.6), {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()},
+                      {Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()},
+                      CovarianceType::kFull),
+      std::invalid_argument);
 }
 
 TEST(GaussianMixture, FarPointsStayFinite) {
@@ -76,7 +77,8 @@ TEST(FitGaussianMixture, EmNeverDecreasesAndSurvivesDuplicates) {
   const GaussianMixture g = FitGaussianMixture(dup, o, &s);
   EXPECT_TRUE(std::isfinite(s.log_likelihood.back()));
   for (const auto& c : g.covariances())
-    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues().minCoeff(), 1e-4 * (1 - 1e-9));
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues().minCoeff(),
+              1e-4 * (1 - 1e-9));
 }
 
 }  // namespace

@@ -42,7 +42,8 @@ TEST(HemisphereGrid, NearestFindsEachStateFromAPerturbedDirection) {
 }
 
 TEST(HemisphereModel, TransitionsAreAGaussianOverNeighboursOnly) {
-  const HemisphereOptions o;
+  HemisphereOptions o;
+  o.jump_probability = 0.0;  // the paper's model
   const HemisphereModel m = HemisphereModel::Prior(o);
   const Eigen::MatrixXd& a = m.hmm().transition();
   for (int i = 0; i < a.rows(); ++i) {
@@ -59,6 +60,16 @@ TEST(HemisphereModel, TransitionsAreAGaussianOverNeighboursOnly) {
     }
   }
   EXPECT_EQ(m.hmm().initial()(m.grid().lowermost()), 1.0);
+  // With a jump probability p every far entry is p / N and rows still sum to 1.
+  o.jump_probability = 1e-2;
+  const Eigen::MatrixXd aj = HemisphereModel::Transitions(m.grid(), o);
+  for (int i = 0; i < aj.rows(); ++i) {
+    EXPECT_NEAR(aj.row(i).sum(), 1.0, 1e-12);
+    for (int j = 0; j < aj.cols(); ++j)
+      if (a(i, j) == 0.0) {
+        EXPECT_DOUBLE_EQ(aj(i, j), 1e-2 / 101);
+      }
+  }
 }
 
 TEST(HemisphereFilter, FollowsAHandThatRisesFromRestToAState) {
@@ -90,9 +101,12 @@ TEST(HemisphereFilter, FollowsAHandThatRisesFromRestToAState) {
     const Eigen::Vector3d dir = ((1 - w) * down + w * goal).normalized();
     step = f.Update(dir * 0.55);
   }
-  for (int t = 0; t < 10; ++t) step = f.Update(goal * 0.55 + Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.5);
+  for (int t = 0; t < 10; ++t)
+    step = f.Update(goal * 0.55 + Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.5);
   EXPECT_EQ(step.state, target);
-  EXPECT_LT(std::acos(std::clamp(step.posterior_direction_arm.dot(goal), -1.0, 1.0)) * 180 / std::numbers::pi, 10.0);
+  EXPECT_LT(std::acos(std::clamp(step.posterior_direction_arm.dot(goal), -1.0, 1.0)) * 180 /
+                std::numbers::pi,
+            10.0);
   // A wildly far observation keeps everything finite.
   step = f.Update(Eigen::Vector3d(1e9, -1e9, 1e9));
   EXPECT_TRUE(step.posterior_direction_arm.allFinite());

@@ -153,9 +153,8 @@ TEST(BaumWelch, RecoversTheParametersOfASampledModel) {
   // means +-0.05, variances +-10 %, i.e. several standard errors of 10,000 frames.
   Eigen::Matrix2d a;
   a << 0.9, 0.1, 0.2, 0.8;
-  std::vector<GaussianMixture> e = {
-      GaussianMixture::Isotropic(Eigen::Vector2d(0, 0), 0.25),
-      GaussianMixture::Isotropic(Eigen::Vector2d(3, 2), 0.49)};
+  std::vector<GaussianMixture> e = {GaussianMixture::Isotropic(Eigen::Vector2d(0, 0), 0.25),
+                                    GaussianMixture::Isotropic(Eigen::Vector2d(3, 2), 0.49)};
   const Hmm truth(Eigen::Vector2d(0.5, 0.5), a, e);
   std::mt19937_64 rng(21);
   std::vector<Sequence> data;
@@ -200,7 +199,8 @@ TEST(BaumWelch, DegenerateDataStaysFiniteAndPositiveDefinite) {
   for (double ll : s.log_likelihood) EXPECT_TRUE(std::isfinite(ll));
   for (const auto& g : model.emissions())
     for (const auto& c : g.covariances())
-      EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues().minCoeff(), 1e-4 * (1 - 1e-9));
+      EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c).eigenvalues().minCoeff(),
+                1e-4 * (1 - 1e-9));
 }
 
 TEST(Hmm, RejectsRowsThatDoNotSumToOne) {

@@ -107,13 +107,17 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::array<std::vector<Sequence>, kPhaseCount> windows;
   for (int c = 0; c < 3; ++c)
-    for (int i = 0; i < 20; ++i) windows[c].push_back(Sequence::NullaryExpr(6, 5, [&] { return n(rng) + c; }));
+    for (int i = 0; i < 20; ++i)
+      windows[c].push_back(Sequence::NullaryExpr(9, 5, [&] { return n(rng) + c; }));
   SpottingOptions so;
+  so.log_prior = {-0.5, -1.5, -1.0};
   so.max_iterations = 3;
   const SpottingModel s = SpottingModel::Train(windows, so);
   SaveSpottingModel(dir_ / kSpottingFile, s);
   const SpottingModel s2 = LoadSpottingModel(dir_ / kSpottingFile);
   EXPECT_EQ(s2.options().window_frames(), 5);
+  EXPECT_EQ(s2.options().feature_dim(), 9);
+  EXPECT_EQ(s2.options().log_prior, so.log_prior);
   const auto a = s.LogLikelihoods(windows[1][0]);
   const auto b = s2.LogLikelihoods(windows[1][0]);
   for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);

@@ -42,10 +42,9 @@ TEST(Reference, EmFitMatchesScikitLearn) {
   ASSERT_EQ(rows.size(), 250u);
   Eigen::MatrixXd x(2, 250);
   for (int i = 0; i < 250; ++i) x.col(i) = rows[i];
-  const GaussianMixture init(Eigen::Vector2d(0.5, 0.5),
-                             {Eigen::Vector2d(-0.5, 0.5), Eigen::Vector2d(2.0, 0.0)},
-                             {Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()},
-                             CovarianceType::kFull);
+  const GaussianMixture init(
+      Eigen::Vector2d(0.5, 0.5), {Eigen::Vector2d(-0.5, 0.5), Eigen::Vector2d(2.0, 0.0)},
+      {Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()}, CovarianceType::kFull);
   GmmFitOptions o;
   o.components = 2;
   o.max_iterations = 1000;
@@ -77,11 +76,15 @@ TEST(Reference, HmmLikelihoodMatchesScipyMatrixProduct) {
   c1 << 0.3, 0.0, 0.0, 0.3;
   c2 << 0.8, -0.3, -0.3, 0.6;
   const Hmm m(Eigen::Vector3d(0.6, 0.3, 0.1), a,
-              {GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d(0, 0)}, {c0}, CovarianceType::kFull),
-               GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d(2, 1)}, {c1}, CovarianceType::kFull),
-               GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d(-1, 3)}, {c2}, CovarianceType::kFull)});
+              {GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d(0, 0)}, {c0},
+                               CovarianceType::kFull),
+               GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d(2, 1)}, {c1},
+                               CovarianceType::kFull),
+               GaussianMixture(Eigen::VectorXd::Ones(1), {Eigen::Vector2d(-1, 3)}, {c2},
+                               CovarianceType::kFull)});
   Sequence o(2, 20);
-  for (int t = 0; t < 20; ++t) o.col(t) = Eigen::Vector2d(0.1 * t - 0.5, std::sin(0.7 * t) * 1.5 + 0.8);
+  for (int t = 0; t < 20; ++t)
+    o.col(t) = Eigen::Vector2d(0.1 * t - 0.5, std::sin(0.7 * t) * 1.5 + 0.8);
   // reference.txt, section 3.
   EXPECT_NEAR(m.LogLikelihood(o), -61.313718937513819, 1e-10);
 }

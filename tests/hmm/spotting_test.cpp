@@ -35,6 +35,20 @@ TEST(FeatureWindow, SameWindowAtTenThirtyAndFiftyFramesPerSecond) {
   EXPECT_TRUE(at_end[0].block(0, 4, 3, 1).isApprox(Path(2.0), 1e-12));
 }
 
+TEST(SpottingModel, LogPriorShiftsTheDecision) {
+  SpottingOptions o;
+  o.observed_hand = false;
+  std::array<Hmm, kPhaseCount> models;
+  for (int c = 0; c < 3; ++c)
+    models[c] = Hmm(Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Ones(1, 1),
+                    {GaussianMixture::Isotropic(Eigen::VectorXd::Zero(6), 1.0)});
+  SpottingModel ml(o, models);
+  EXPECT_EQ(ml.Classify({-1.0, -0.5, -2.0}), Phase::kMoveTo);
+  o.log_prior = {0.0, -1.0, 0.0};
+  SpottingModel map(o, models);
+  EXPECT_EQ(map.Classify({-1.0, -0.5, -2.0}), Phase::kNonGesture);
+}
+
 TEST(FeatureWindow, NoWindowUntilHalfASecondOfHistory) {
   FeatureWindow w(10.0, 5);
   for (int i = 0; i < 5; ++i) {
@@ -80,7 +94,9 @@ TEST(SpottingModel, ClassifiesSeparableWindowsAndExposesThreeLikelihoods) {
   for (int c = 0; c < 3; ++c)
     for (int i = 0; i < 80; ++i) train[c].push_back(SyntheticWindow(c, rng));
   SpottingTrainingSummary s;
-  const SpottingModel m = SpottingModel::Train(train, SpottingOptions{}, &s);
+  SpottingOptions o;
+  o.observed_hand = false;  // the paper's 6 features
+  const SpottingModel m = SpottingModel::Train(train, o, &s);
   for (int c = 0; c < 3; ++c) {
     EXPECT_EQ(s.windows[c], 80);
     // Left-right topology survives Baum-Welch.
@@ -95,7 +111,7 @@ TEST(SpottingModel, ClassifiesSeparableWindowsAndExposesThreeLikelihoods) {
     for (int i = 0; i < 50; ++i) {
       const auto ll = m.LogLikelihoods(SyntheticWindow(c, rng));
       for (double v : ll) EXPECT_TRUE(std::isfinite(v));
-      correct += SpottingModel::Classify(ll) == static_cast<Phase>(c);
+      correct += m.Classify(ll) == static_cast<Phase>(c);
     }
   EXPECT_GE(correct, 147);  // >= 98 % on clearly separated classes
 }
