@@ -25,16 +25,17 @@ struct FaceDetectorOptions {
   /// cv::CascadeClassifier::detectMultiScale parameters.
   double scale_factor = 1.1;
   int min_neighbors = 3;
-  /// Face width (the cascade's square box) assumed for the expected size in pixels, metres; the
-  /// scan is limited to [min_size_factor, max_size_factor] times that size at the person's depth.
-  double face_width_m = 0.17;
-  double min_size_factor = 0.6;
-  double max_size_factor = 1.7;
+  /// Width of the cascade's square box on a face, metres (the box spans the eyes to the mouth,
+  /// ~0.11-0.16 m); the scan is limited to [min_size_factor, max_size_factor] times that size at
+  /// the person's depth.
+  double face_width_m = 0.14;
+  double min_size_factor = 0.55;
+  double max_size_factor = 1.8;
   /// Share of the person box height searched, from its top (at least three face heights).
   double upper_fraction = 0.35;
   /// Regions whose expected face is smaller than this are upscaled before the scan (the cascade
   /// window is 24 px; at 320x240 and 3 m a face is ~20 px), pixels. 0 disables.
-  int min_face_px = 32;
+  int min_face_px = 24;
   /// Algorithm 1, N = 0: a box of face_width_m x fallback_face_height_m whose centre lies
   /// fallback_top_to_centre_m below the region's top (head top to face centre ~0.11 m).
   double fallback_face_height_m = 0.20;

@@ -22,20 +22,51 @@ cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCame
 }
 
 std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& skin,
-                                          const cv::Rect& region,
-                                          const std::vector<cv::Rect>& exclude, double depth_hint_m,
+                                          const PersonRegion& person,
+                                          const std::vector<cv::Rect>& exclude,
                                           const StereoCamera& camera, DepthProvider* depth) {
   std::vector<HandBlob> blobs;
-  mask_rect_ = skin.Classify(bgr, region, &scores_);
+  const double depth_hint_m = person.depth_m;
+  mask_rect_ = skin.Classify(bgr, SearchRegion(person, camera), &scores_);
   if (mask_rect_.empty()) {
     mask_.release();
     return blobs;
   }
   cv::threshold(scores_, mask_, skin.threshold() - 1, 255, cv::THRESH_BINARY);
+  if (!person.mask.empty() && person.mask.size() == person.box.size()) {
+    // The person's depth component, dilated, in the coordinates of the search rectangle.
+    allowed_.create(mask_rect_.size(), CV_8UC1);
+    allowed_.setTo(0);
+    const cv::Rect box_in_image = person.box & mask_rect_;
+    if (!box_in_image.empty()) {
+      person.mask(box_in_image - person.box.tl()).copyTo(allowed_(box_in_image - mask_rect_.tl()));
+    }
+    const int d = static_cast<int>(camera.Pixels(options_.mask_dilation_m, depth_hint_m));
+    if (d >= 1) {
+      cv::dilate(allowed_, allowed_,
+                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * d + 1, 2 * d + 1)));
+    }
+    cv::bitwise_and(mask_, allowed_, mask_);
+  }
   for (const auto& e : exclude) {
     const cv::Rect local = (e & mask_rect_) - mask_rect_.tl();
     if (!local.empty()) mask_(local).setTo(0);
   }
+  if (options_.remove_floor) {
+    // Rows whose point at the person's depth lies within floor_margin_m of the floor are cut.
+    const Eigen::Vector3d n = options_.floor_normal.normalized();
+    for (int r = 0; r < mask_rect_.height; ++r) {
+      const double v = mask_rect_.y + r;
+      const double u = mask_rect_.x + 0.5 * mask_rect_.width;
+      const Eigen::Vector3d p = camera.Backproject(u, v, depth_hint_m);
+      if (n.dot(p - options_.floor_point) < options_.floor_margin_m) mask_.row(r).setTo(0);
+    }
+  }
+  const int median =
+      options_.median_px > 0
+          ? (static_cast<int>(std::lround(options_.median_px * camera.width / 640.0)) | 1)
+          : 0;
+  if (median >= 3) cv::medianBlur(mask_, mask_, median);
   const int k =
       std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
   if (k > 1) {
@@ -68,8 +99,10 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
   for (auto& blob : blobs) {
     if (depth != nullptr) {
       cv::Mat z;
+      // Searched well beyond the person so that a skin-coloured background shows its own depth
+      // (and is rejected) instead of a forced match inside the person's range.
       const cv::Rect zr = depth->Roi(blob.box, depth_hint_m - options_.max_depth_offset_m,
-                                     depth_hint_m + options_.max_depth_offset_m, &z);
+                                     depth_hint_m + options_.background_search_m, &z);
       values.clear();
       for (int r = 0; r < zr.height; ++r) {
         const float* zp = z.ptr<float>(r);
@@ -105,8 +138,7 @@ HandDetection HandDetector::Detect(const cv::Mat& bgr, const SkinModel& skin,
                                static_cast<int>(face_box.y - 0.5 * (s - 1.0) * face_box.height),
                                static_cast<int>(s * face_box.width),
                                static_cast<int>(s * face_box.height));
-  std::vector<HandBlob> blobs = Blobs(bgr, skin, SearchRegion(person, camera), {face_excluded},
-                                      person.depth_m, camera, depth);
+  std::vector<HandBlob> blobs = Blobs(bgr, skin, person, {face_excluded}, camera, depth);
   detection.blobs = static_cast<int>(blobs.size());
   if (blobs.size() > 2) blobs.resize(2);
   const double face_x = face_box.x + 0.5 * face_box.width;

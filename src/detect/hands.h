@@ -21,15 +21,31 @@ struct HandDetectorOptions {
   /// The person box is widened by this on each side and at the top: a stretched arm's hand may
   /// have no depth and fall outside the depth component, metres at the person's depth.
   double margin_m = 0.35;
+  /// Only pixels within this distance of the person's depth component are searched (a hand
+  /// without measured depth may lie just outside it), metres at the person's depth.
+  double mask_dilation_m = 0.0;
   /// Side of the square opening kernel, pixels at 640x480 (scaled with the image width).
   int opening_px = 3;
   /// Blobs smaller than this frontal area are dropped, m^2 (a hand is ~0.008 m^2 seen from the
   /// front; a fist or a hand seen edge-on ~0.003).
   double min_blob_area_m2 = 0.0012;
-  /// The face box enlarged by this factor is not searched (the face is not a hand).
-  double face_exclusion_scale = 1.25;
+  /// The face box enlarged by this factor is not searched (the face is not a hand; the
+  /// cascade's box covers the inner face only, the head is ~1.7 times wider).
+  double face_exclusion_scale = 1.8;
+  /// Median filter of the binary skin mask before the opening, pixels at 640x480 (odd; 0 = off):
+  /// removes the speckle that sensor noise gives skin-coloured walls and floors.
+  int median_px = 0;
+  /// Skin less than floor_margin_m above the floor (at the person's depth) is not a hand: wooden
+  /// floors are skin-coloured, and hands hang ~0.8 m above the floor.
+  /// Same plane as PersonSegmenterOptions (camera 1.3 m above a level floor).
+  bool remove_floor = true;
+  Eigen::Vector3d floor_point = Eigen::Vector3d(0.0, 1.3, 0.0);
+  Eigen::Vector3d floor_normal = Eigen::Vector3d(0.0, -1.0, 0.0);
+  double floor_margin_m = 0.5;
   /// A blob whose measured depth is further than this from the person's is not theirs, metres.
   double max_depth_offset_m = 1.2;
+  /// Blob depths are searched up to this far behind the person, metres.
+  double background_search_m = 3.0;
   /// The person faces the camera: their left hand is on the image's right (larger x).
   bool person_faces_camera = true;
 };
@@ -57,11 +73,12 @@ class HandDetector {
   HandDetection Detect(const cv::Mat& bgr, const SkinModel& skin, const PersonRegion& person,
                        const cv::Rect& face_box, const StereoCamera& camera, DepthProvider* depth);
 
-  /// All skin blobs of `region` (except `exclude`), largest first, each placed in 3D using
-  /// depths near `depth_hint_m` (the person's depth).
-  std::vector<HandBlob> Blobs(const cv::Mat& bgr, const SkinModel& skin, const cv::Rect& region,
-                              const std::vector<cv::Rect>& exclude, double depth_hint_m,
-                              const StereoCamera& camera, DepthProvider* depth);
+  /// All skin blobs in the search region of `person` (its box widened, restricted to its dilated
+  /// mask when it has one), except inside `exclude`, largest first, each placed in 3D using depths
+  /// near the person's.
+  std::vector<HandBlob> Blobs(const cv::Mat& bgr, const SkinModel& skin, const PersonRegion& person,
+                              const std::vector<cv::Rect>& exclude, const StereoCamera& camera,
+                              DepthProvider* depth);
 
   /// The region searched by Detect for a person (the widened box), full-resolution pixels.
   cv::Rect SearchRegion(const PersonRegion& person, const StereoCamera& camera) const;
@@ -72,7 +89,7 @@ class HandDetector {
 
  private:
   HandDetectorOptions options_;
-  cv::Mat scores_, mask_, labels_, stats_, centroids_;
+  cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
   cv::Rect mask_rect_;
 };
 

@@ -38,6 +38,15 @@ struct Part {
   detect::ChromaHistogram previous_histogram{};
 };
 
+/// The hand detector uses the person segmenter's floor plane.
+detect::HandDetectorOptions WithFloor(detect::HandDetectorOptions hands,
+                                      const detect::PersonSegmenterOptions& person) {
+  hands.remove_floor = person.remove_floor;
+  hands.floor_point = person.floor_point;
+  hands.floor_normal = person.floor_normal;
+  return hands;
+}
+
 ParticleFilterOptions Seeded(ParticleFilterOptions o, std::uint64_t seed, int part) {
   o.seed = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(part) * 7919ull + 1ull;
   return o;
@@ -82,7 +91,7 @@ struct BodyTracker::Impl {
   Impl(const detect::StereoCamera& camera, const BodyTrackerOptions& o)
       : depth(camera, o.depth),
         face(o.face),
-        hands(o.hands),
+        hands(WithFloor(o.hands, o.person)),
         parts{Part(Seeded(o.face_filter, o.seed, 0)), Part(Seeded(o.hand_filter, o.seed, 1)),
               Part(Seeded(o.hand_filter, o.seed, 2))} {
     parts[kHead].radius_m = o.likelihood.face_radius_m;
@@ -101,6 +110,7 @@ struct BodyTracker::Impl {
   // The person region at the last full detection, and where the face was then.
   bool have_person = false;
   cv::Rect person_box;
+  cv::Mat person_mask;
   double person_depth_m = 0.0;
   Eigen::Vector2d face_px_at_detection = Eigen::Vector2d::Zero();
   double shoulder_half_width_m = 0.18;
@@ -148,8 +158,9 @@ cv::Rect WindowOf(const detect::StereoCamera& camera, const Eigen::Vector3d& p, 
 }
 
 /// Skin scores and depth of the pixels around a part's particles.
-void Observe(const detect::StereoCamera& camera, const detect::SkinModel& skin, const cv::Mat& bgr,
-             detect::DepthProvider* depth, Part* part) {
+void Observe(const detect::StereoCamera& camera, const LikelihoodOptions& o,
+             const detect::SkinModel& skin, const cv::Mat& bgr, detect::DepthProvider* depth,
+             Part* part) {
   double u0 = std::numeric_limits<double>::max(), v0 = u0, u1 = -u0, v1 = -u0;
   double z0 = std::numeric_limits<double>::max(), z1 = 0.0;
   for (const auto& p : part->filter.particles()) {
@@ -186,7 +197,7 @@ void Observe(const detect::StereoCamera& camera, const detect::SkinModel& skin, 
   part->depth = part->depth_buffer(local);
   part->roi = skin.Classify(bgr, clipped, &part->scores);
   cv::Mat z;
-  depth->Roi(part->roi, z0 - 0.2, z1 + 0.2, &z);
+  depth->Roi(part->roi, z0 - o.depth_search_near_m, z1 + o.depth_search_far_m, &z);
   z.copyTo(part->depth);
 }
 
@@ -260,7 +271,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     part.tracked = true;
     part.failing = 0;
     part.detected_now = true;
-    Observe(camera_, *m.skin, input.left, &m.depth, &part);
+    Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
     part.confidence = Likelihood(camera_, lo, part, p);
     const cv::Rect w = WindowOf(camera_, p, part.radius_m);
     part.previous_fill = Fill(part, w, m.skin->threshold());
@@ -276,20 +287,19 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Eigen::Vector2d shift = face_px - m.face_px_at_detection;
     detect::PersonRegion person;
     person.box = m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
+    person.mask = m.person_mask;
     person.depth_m = m.parts[kHead].estimate.z();
-    const cv::Rect region = m.hands.SearchRegion(person, camera_);
     std::vector<cv::Rect> exclude;
     {
       const double s = options_.hands.face_exclusion_scale;
-      exclude.push_back(
-          WindowOf(camera_, m.parts[kHead].estimate, s * 1.2 * m.parts[kHead].radius_m));
+      exclude.push_back(WindowOf(camera_, m.parts[kHead].estimate, s * m.parts[kHead].radius_m));
     }
     for (int i : {kLeft, kRight}) {
       if (m.parts[i].tracked)
         exclude.push_back(WindowOf(camera_, m.parts[i].estimate, 2.5 * m.parts[i].radius_m));
     }
     std::vector<detect::HandBlob> blobs =
-        m.hands.Blobs(input.left, *m.skin, region, exclude, person.depth_m, camera_, &m.depth);
+        m.hands.Blobs(input.left, *m.skin, person, exclude, camera_, &m.depth);
     ++summary_.hand_detections;
     state.hand_detection_ran = true;
     m.frames_since_hand_detection = 0;
@@ -381,6 +391,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     if (!m.parts[kHead].tracked) init_part(kHead, p_face, measured);
     m.have_person = true;
     m.person_box = chosen->box;
+    m.person_mask = chosen->mask.clone();
     m.person_depth_m = chosen->depth_m;
     m.face_px_at_detection = camera_.Project(m.parts[kHead].estimate);
     // Shoulder breadth from the person mask at the shoulder row.
@@ -419,7 +430,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       active[n_active++] = i;
       part.predicted = part.filter.Predicted();
       part.filter.Predict();
-      Observe(camera_, *m.skin, input.left, &m.depth, &part);
+      Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
       part.filter.Weigh(
           [&](const Eigen::Vector3d& p) { return Likelihood(camera_, lo, part, p) + lo.floor; });
     }

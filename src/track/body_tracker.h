@@ -41,7 +41,12 @@ struct LikelihoodOptions {
   /// Depth consistency: Gaussian of (measured - particle depth), sigma in metres.
   double depth_sigma_m = 0.05;
   /// Factor of a skin sample whose depth is unknown (textureless skin, NaN, 0).
-  double missing_depth_factor = 0.3;
+  double missing_depth_factor = 0.2;
+  /// Depths measured around the particles: from the nearest particle minus near to the farthest
+  /// plus far, metres. The far margin lets a skin-coloured background show its own depth (and
+  /// fail the consistency test) instead of a forced match in the particles' range.
+  double depth_search_near_m = 0.5;
+  double depth_search_far_m = 1.5;
   /// Floor added to every likelihood so that a filter never degenerates to all-zero weights.
   double floor = 1e-4;
 };

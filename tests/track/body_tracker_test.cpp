@@ -144,6 +144,12 @@ TEST_F(BodyTrackerTest, RgbdDepthImageGivesTheSameTracks) {
                           testing::SnapDepth(Camera640(), t.head.z() + 0.1)),
           0.46, 1.2);
     paint(t.head, 0.24, 0.24);
+    for (const auto* hand : {&t.left_hand, &t.right_hand}) {  // arms as in MakeFrame
+      const double side = hand == &t.left_hand ? 1.0 : -1.0;
+      const Eigen::Vector3d shoulder = t.head + Eigen::Vector3d(side * 0.18, 0.25, 0.10);
+      const Eigen::Vector3d wrist = **hand + Eigen::Vector3d(0.0, -0.06, 0.02);
+      for (int k = 0; k <= 10; ++k) paint(shoulder + (wrist - shoulder) * (k / 10.0), 0.06, 0.06);
+    }
     paint(*t.left_hand, 0.08, 0.10);
     paint(*t.right_hand, 0.08, 0.10);
     FrameInput in;

@@ -133,6 +133,20 @@ inline SceneFrame MakeFrame(const detect::StereoCamera& camera, const FacePhoto&
   for (auto* hand : {&pose.left_hand, &pose.right_hand}) {
     if (!*hand) continue;
     (*hand)->z() = SnapDepth(camera, (*hand)->z());
+    // The arm: sleeve-coloured discs from the shoulder to the wrist, each at its own depth, so
+    // that the hand joins the body in depth as a real arm does.
+    const double side = hand == &pose.left_hand ? 1.0 : -1.0;
+    const Eigen::Vector3d shoulder = pose.head + Eigen::Vector3d(side * 0.18, 0.25, 0.10);
+    const Eigen::Vector3d wrist = **hand + Eigen::Vector3d(0.0, -0.06, 0.02);
+    for (int k = 0; k <= 10; ++k) {
+      Layer arm;
+      arm.centre = shoulder + (wrist - shoulder) * (k / 10.0);
+      arm.centre.z() = SnapDepth(camera, arm.centre.z());
+      arm.width_m = arm.height_m = 0.08;
+      arm.ellipse = true;
+      arm.texture = Noise(cv::Size(16, 16), cv::Scalar(150, 70, 40), 30, 20 + k);
+      layers.push_back(arm);
+    }
     Layer h;
     h.centre = **hand;
     h.width_m = 0.09, h.height_m = 0.11;
