@@ -42,6 +42,8 @@ void Cascade::Reset() {
   window_.Reset();
   last_ = CascadeOutput{};
   last_hand_time_s_.reset();
+  next_tick_s_.reset();
+  last_step_.reset();
 }
 
 CascadeOutput Cascade::Process(const BodyFrame& frame) {
@@ -70,15 +72,26 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   if (last_hand_time_s_ && frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
     filter_.Reset();
     window_.Reset();
+    next_tick_s_.reset();
+    last_step_.reset();
   }
   last_hand_time_s_ = frame.time_s;
+  const double period = 1.0 / window_options_.model_fps;
+  const double slack = 1e-3 * period;  // timestamps written with finite precision
+  const bool tick = !options_.model_rate_stages || !last_step_ || !next_tick_s_ ||
+                    frame.time_s >= *next_tick_s_ - slack;
+  if (tick) {
+    if (!next_tick_s_) next_tick_s_ = frame.time_s;
+    while (*next_tick_s_ <= frame.time_s + slack) *next_tick_s_ += period;
+  }
 
   const Eigen::Vector3d& head = *frame.head_camera;
   const double radius = body->arm_length_m;
   const Eigen::Matrix3d& r = body->camera_R_arm;
   const Eigen::Vector3d observation_arm =
       r.transpose() * (body->hand_camera - body->shoulder_camera) / radius;
-  const HemisphereFilter::Step step = filter_.Update(observation_arm);
+  if (tick) last_step_ = filter_.Update(observation_arm);
+  const HemisphereFilter::Step& step = *last_step_;
 
   CascadeOutput out;
   out.time_s = frame.time_s;
@@ -91,6 +104,12 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   out.ray_camera = RayThrough(head, *out.mapped_hand_camera);
   out.ray_posterior_camera = RayThrough(head, *out.mapped_hand_posterior_camera);
 
+  out.phase = last_.phase;
+  out.log_likelihoods = last_.log_likelihoods;
+  if (!tick) {
+    last_ = out;
+    return out;
+  }
   const Eigen::Vector3d feature_arm =
       radius * (window_options_.input == SpottingInput::kPosterior ? step.posterior_direction_arm
                                                                    : step.direction_arm);
@@ -100,8 +119,6 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     window_.Push(frame.time_s, feature_arm);
   }
   out.window = window_.Window();
-  out.phase = last_.phase;
-  out.log_likelihoods = last_.log_likelihoods;
   if (out.window && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(*out.window);
     out.phase = stage2_->Classify(*out.log_likelihoods);

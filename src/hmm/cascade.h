@@ -27,6 +27,11 @@ struct CascadeOptions {
   BodyOptions body;
   /// After this long without the pointing hand, stage 1 and the window start afresh, seconds.
   double reset_after_s = 1.0;
+  /// Run stage 1 and stage 2 on the model's time grid (every 1 / model_fps seconds, on the first
+  /// frame at or after each tick) and carry their state on the frames in between, so 30 or 50
+  /// frames/s input sees the same filter dynamics as the 10 frames/s training data. false:
+  /// stage 1 steps on every frame (the window is still resampled).
+  bool model_rate_stages = true;
 };
 
 struct CascadeOutput {
@@ -43,7 +48,8 @@ struct CascadeOutput {
   Phase phase = Phase::kNonGesture;  ///< eq. 6; non_gesture until a window is full
   /// log p(O | lambda_C) of the current window (index = Phase), nullopt until a window is full.
   std::optional<std::array<double, kPhaseCount>> log_likelihoods;
-  /// The feature_dim x window_frames features scored on this frame (training reads them).
+  /// The feature_dim x window_frames features scored on this frame (training reads them);
+  /// nullopt on frames between model-rate ticks.
   std::optional<Sequence> window;
 };
 
@@ -69,6 +75,8 @@ class Cascade {
   SpottingOptions window_options_;
   CascadeOutput last_;
   std::optional<double> last_hand_time_s_;
+  std::optional<double> next_tick_s_;
+  std::optional<HemisphereFilter::Step> last_step_;
 };
 
 }  // namespace pointing::hmm
