@@ -36,12 +36,12 @@ struct HandDetectorOptions {
   /// removes the speckle that sensor noise gives skin-coloured walls and floors.
   int median_px = 0;
   /// Skin less than floor_margin_m above the floor (at the person's depth) is not a hand: wooden
-  /// floors are skin-coloured, and hands hang ~0.8 m above the floor.
+  /// floors are skin-coloured, and hands hang 0.7-0.8 m above the floor.
   /// Same plane as PersonSegmenterOptions (camera 1.3 m above a level floor).
   bool remove_floor = true;
   Eigen::Vector3d floor_point = Eigen::Vector3d(0.0, 1.3, 0.0);
   Eigen::Vector3d floor_normal = Eigen::Vector3d(0.0, -1.0, 0.0);
-  double floor_margin_m = 0.5;
+  double floor_margin_m = 0.6;
   /// A blob whose measured depth is further than this from the person's is not theirs, metres.
   double max_depth_offset_m = 1.2;
   /// Blob depths are searched up to this far behind the person, metres.

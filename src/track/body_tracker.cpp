@@ -115,6 +115,7 @@ struct BodyTracker::Impl {
   Eigen::Vector2d face_px_at_detection = Eigen::Vector2d::Zero();
   double shoulder_half_width_m = 0.18;
   int frames_since_hand_detection = 0;
+  std::optional<double> last_time_s;
   cv::Mat gray;
 };
 
@@ -422,6 +423,11 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     full_detection();
   } else {
     // Tracking: predict and weigh every tracked part, then repulsion, estimates, similarity.
+    double sigma_scale = 1.0;
+    if (m.last_time_s && input.time_s > *m.last_time_s) {
+      sigma_scale = std::clamp(std::sqrt((input.time_s - *m.last_time_s) * options_.reference_fps),
+                               1.0, options_.max_diffusion_scale);
+    }
     std::array<int, 3> active{};
     int n_active = 0;
     for (int i = 0; i < 3; ++i) {
@@ -429,7 +435,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       if (!part.tracked) continue;
       active[n_active++] = i;
       part.predicted = part.filter.Predicted();
-      part.filter.Predict();
+      part.filter.Predict(sigma_scale);
       Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
       part.filter.Weigh(
           [&](const Eigen::Vector3d& p) { return Likelihood(camera_, lo, part, p) + lo.floor; });
@@ -485,6 +491,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
   }
 
+  m.last_time_s = input.time_s;
   // Output.
   const auto fill_state = [&](int index, PartState* out) {
     const Part& part = m.parts[index];

@@ -93,6 +93,10 @@ struct BodyTrackerOptions {
   RepulsionOptions repulsion;
   SimilarityOptions similarity;
   ShoulderOptions shoulders;
+  /// The filters' diffusion sigmas are per frame at this rate; frames further apart diffuse
+  /// sqrt(dt * rate) times more (a random walk), at most max_diffusion_scale times, frames/s.
+  double reference_fps = 30.0;
+  double max_diffusion_scale = 3.0;
   /// While a hand is lost, hand detection runs every this many frames (1 = every frame).
   int hand_redetect_interval = 1;
   /// Seed of all three filters (each derives its own stream).

@@ -41,9 +41,9 @@ void ParticleFilter3D::Initialize(const Eigen::Vector3d& p_camera, double spread
   initialized_ = true;
 }
 
-void ParticleFilter3D::Predict() {
+void ParticleFilter3D::Predict(double sigma_scale) {
   const Eigen::Vector3d drift = options_.velocity_gain * velocity_;
-  const double s = options_.diffusion_sigma_m;
+  const double s = options_.diffusion_sigma_m * sigma_scale;
   for (auto& p : particles_) {
     p += drift + Eigen::Vector3d(s * normal_(rng_), s * normal_(rng_), s * normal_(rng_));
   }

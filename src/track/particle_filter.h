@@ -14,8 +14,9 @@ namespace pointing::track {
 struct ParticleFilterOptions {
   /// Particles per part. The paper gives no number; 150 keeps three filters under a millisecond.
   int num_particles = 150;
-  /// Common diffusion sigma of x, y and z per frame, metres (the paper's sigma; a hand moves up
-  /// to ~1.5 m/s in Move_To, i.e. 5 cm per frame at 30 frames/s).
+  /// Common diffusion sigma of x, y and z per frame at 30 frames/s, metres (the paper's sigma; a
+  /// hand moves up to ~1.5 m/s in Move_To, i.e. 5 cm per frame at 30 frames/s). BodyTracker
+  /// scales it with the time between frames.
   double diffusion_sigma_m = 0.03;
   /// Drift: this share of the estimate's last frame-to-frame displacement is added to every
   /// particle before diffusion (0 = pure random walk).
@@ -45,8 +46,9 @@ class ParticleFilter3D {
   void Initialize(const Eigen::Vector3d& p_camera, double spread_m, double z_spread_m);
   bool initialized() const { return initialized_; }
 
-  /// Drift and diffusion of every particle.
-  void Predict();
+  /// Drift and diffusion of every particle; the diffusion sigma is multiplied by sigma_scale
+  /// (frames further apart in time than the nominal rate diffuse more).
+  void Predict(double sigma_scale = 1.0);
   /// Weights every particle with likelihood(p_camera) >= 0.
   template <typename Likelihood>
   void Weigh(Likelihood&& likelihood) {
