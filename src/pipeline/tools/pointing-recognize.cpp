@@ -165,6 +165,10 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < input.takes.size() && !g_stop; ++k) {
       const dataset::Take& take = input.takes[k];
       const dataset::Scene& scene = input.scenes[k];
+      if (phases == "labels" && !take.labels) {
+        spdlog::warn("{}: no labels.csv, skipped (--phases labels)", take.dir.string());
+        continue;
+      }
       if (vm.count("evaluate") &&
           !pipeline::EvaluateTake(take, scene, factory, eval_options, report))
         spdlog::warn("{}: no labels.csv, not evaluated", take.dir.string());
