@@ -1,0 +1,1 @@
+pointing_add_bench(hmm_bench SOURCES hmm_bench.cpp LIBS pointing::hmm)
