@@ -102,9 +102,11 @@ inline dataset::Dataset MakeDataset(int subjects, int takes = 2) {
   data.scene = TestScene();
   for (int s = 1; s <= subjects; ++s) {
     for (int k = 1; k <= takes; ++k) {
-      const std::string subject = "s" + std::to_string(s);
-      dataset::Take take = MakeTake(subject, "take_" + std::to_string(k),
-                                    static_cast<unsigned>(10 * s + k), 3, 0.3 * (s - 2));
+      std::string subject = "s", name = "take_";
+      subject.append(std::to_string(s));
+      name.append(std::to_string(k));
+      dataset::Take take =
+          MakeTake(subject, name, static_cast<unsigned>(10 * s + k), 3, 0.3 * (s - 2));
       take.dir = std::string("synthetic/") + subject + "/" + take.name;
       data.takes.push_back(std::move(take));
     }

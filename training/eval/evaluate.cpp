@@ -113,6 +113,7 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     direction::DirectionInput input;
     input.parts = direction::BodyParts::FromTrackRow(row);
     input.pointing_hand = static_cast<dataset::Hand>(static_cast<int>(out.pointing_hand));
+    if (options.oracle_hand && label.hand != dataset::Hand::kNone) input.pointing_hand = label.hand;
     input.mapped_hand = out.mapped_hand_camera;
     input.mapped_hand_posterior = out.mapped_hand_posterior_camera;
     if (out.body && out.body->arm_length_m > 0) input.arm_length_m = out.body->arm_length_m;

@@ -29,6 +29,9 @@ struct EvalOptions {
   /// Estimator reported as `default` and used for target selection, cursor and guidance
   /// (a kEstimators name). Chosen from our own figures (docs/results.md).
   std::string default_estimator = "hmm";
+  /// Diagnostic: the non-HMM estimators use the labelled hand instead of the cascade's choice
+  /// (separates hand-choice errors from direction errors; the HMM rays keep the cascade's hand).
+  bool oracle_hand = false;
   /// Folds trained and tested at once (one thread each); this machine has 2 cores.
   int threads = 2;
   /// Bin width of the per-direction table (paper Fig. 15 uses 10 deg test markers), degrees.
