@@ -1,0 +1,9 @@
+# End-to-end: the onboard process on the shipped sample, as a user runs it.
+# Label `pending`: the acceptance test of issue 6, which does not pass yet (the tracker's hands on the
+# 320x240 sample are too far off for the cascade); CI runs `ctest -LE pending` until it does.
+# Run it with `ctest -L pending`.
+if(TARGET pointing-robot)
+  pointing_add_test(e2e_test SOURCES robot_sample_test.cpp LIBS pointing::dataset nlohmann_json::nlohmann_json TIMEOUT 600 LABELS pending)
+  target_compile_definitions(e2e_test PRIVATE POINTING_ROBOT_BIN="$<TARGET_FILE:pointing-robot>")
+  add_dependencies(e2e_test pointing-robot)
+endif()
