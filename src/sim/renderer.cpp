@@ -478,6 +478,16 @@ struct Renderer::Impl {
           }
         }
       }
+      if (cam == 0) {
+        // Ray distance -> depth along the optical axis.
+        out->depth_m.create(H, W, CV_32F);
+        for (int v = 0; v < H; ++v) {
+          const float* t = depth.ptr<float>(v);
+          float* z = out->depth_m.ptr<float>(v);
+          for (int u = 0; u < W; ++u)
+            z[u] = t[u] * ray_dirs[static_cast<std::size_t>(v) * W + u].z();
+        }
+      }
       if (options.blur_sigma_px > 0)
         cv::GaussianBlur(image, image, cv::Size(3, 3), options.blur_sigma_px);
       // Sensor noise: a random window of the take's noise pool.

@@ -62,6 +62,7 @@ struct RenderOptions {
 struct RenderedFrame {
   cv::Mat left, right;  ///< CV_8UC3 BGR
   cv::Mat mask;         ///< CV_8U MaskValue per left pixel
+  cv::Mat depth_m;      ///< CV_32F true depth z (metres) per left pixel, room and person
 };
 
 class Renderer {

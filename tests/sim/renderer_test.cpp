@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
@@ -161,6 +162,40 @@ TEST(Renderer, StereoPairIsRectifiedWithTheTrueDisparity) {
     if (sad < best) best = sad, best_d = d;
   }
   EXPECT_NEAR(best_d, d_true, 1.0);
+}
+
+// An independent stereo matcher (OpenCV's StereoSGBM) on the rendered pair recovers the true
+// depth of the person: the images are rectified and textured enough to match.
+TEST(Renderer, StereoMatcherRecoversTheTrueDepthOfThePerson) {
+  const World world = MakeDefaultWorld();
+  const StereoCameraModel camera = StereoCameraModel::ForResolution(320, 240);
+  const auto subjects = MakeSubjects(3, 6);
+  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(0, 64, 5, 8 * 3 * 25, 32 * 3 * 25, 1, 0, 10,
+                                                        100, 2, cv::StereoSGBM::MODE_SGBM_3WAY);
+  for (const Subject& subject : subjects) {
+    const TakeScript script = MakeCascadeTake(world, subject, "t", 2, 40 + subject.index);
+    Renderer renderer(world, camera, RenderOptions{}, 8 + subject.index);
+    renderer.SetSubject(subject);
+    RenderedFrame frame;
+    renderer.Render(EvaluatePose(script, 1.0), &frame);
+    cv::Mat disparity;
+    sgbm->compute(frame.left, frame.right, disparity);  // CV_16S, 1/16 px
+    int person = 0, matched = 0, good = 0;
+    for (int v = 0; v < camera.height_px; ++v) {
+      for (int u = 64; u < camera.width_px; ++u) {
+        if (frame.mask.at<std::uint8_t>(v, u) == kMaskBackground) continue;
+        ++person;
+        const short d16 = disparity.at<short>(v, u);
+        if (d16 <= 0) continue;
+        ++matched;
+        const double d_true = camera.Disparity(frame.depth_m.at<float>(v, u));
+        good += std::abs(d16 / 16.0 - d_true) <= 1.0;
+      }
+    }
+    ASSERT_GT(person, 1000);
+    EXPECT_GT(static_cast<double>(matched) / person, 0.9) << subject.id;
+    EXPECT_GT(static_cast<double>(good) / matched, 0.95) << subject.id << " matched " << matched;
+  }
 }
 
 TEST(Renderer, RenderedTakePassesTheFormatReader) {
