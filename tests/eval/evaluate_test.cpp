@@ -133,7 +133,7 @@ TEST(Report, JsonHasExactlyTheIssueKeys) {
   std::set<std::string> expected = metric_keys;
   expected.insert({"subjects", "default_estimator", "folds"});
   EXPECT_EQ(top, expected);
-  EXPECT_EQ(j["default_estimator"], "hmm");
+  EXPECT_EQ(j["default_estimator"], "hmm_posterior");
   EXPECT_EQ(j["subjects"], nlohmann::json({"s1", "s2"}));
   ASSERT_EQ(j["folds"].size(), 2u);
   for (const auto& fold : j["folds"]) {

@@ -28,7 +28,7 @@ using Models = training::Models;
 struct EvalOptions {
   /// Estimator reported as `default` and used for target selection, cursor and guidance
   /// (a kEstimators name). Chosen from our own figures (docs/results.md).
-  std::string default_estimator = "hmm";
+  std::string default_estimator = "hmm_posterior";
   /// Diagnostic: the non-HMM estimators use the labelled hand instead of the cascade's choice
   /// (separates hand-choice errors from direction errors; the HMM rays keep the cascade's hand).
   bool oracle_hand = false;
