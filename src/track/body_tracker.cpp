@@ -292,8 +292,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     person.depth_m = m.parts[kHead].estimate.z();
     std::vector<cv::Rect> exclude;
     {
-      const double s = options_.hands.face_exclusion_scale;
-      exclude.push_back(WindowOf(camera_, m.parts[kHead].estimate, s * m.parts[kHead].radius_m));
+      // The head (half-width ~0.08 m) around the tracked face; a raised hand beside it stays in.
+      exclude.push_back(
+          WindowOf(camera_, m.parts[kHead].estimate, options_.face_exclusion_radius_m));
     }
     for (int i : {kLeft, kRight}) {
       if (m.parts[i].tracked)
@@ -483,6 +484,19 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         continue;
       }
       part.filter.Resample(part.estimate);
+    }
+    // Merged trackers: a hand whose estimate lies inside the face's sphere follows the face
+    // (repulsion cannot separate coinciding trackers); it is given up and re-detected.
+    for (int i : {kLeft, kRight}) {
+      Part& hand = m.parts[i];
+      if (!hand.tracked) continue;
+      const Part& face = m.parts[kHead];
+      const bool merged = face.tracked && (hand.estimate - face.estimate).norm() < face.repulsion_m;
+      if (merged) {
+        hand.tracked = false;
+        hand.has_previous = false;
+        ++summary_.failures;
+      }
     }
     if (!m.parts[kHead].tracked) {
       full_detection();

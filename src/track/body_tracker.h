@@ -97,6 +97,9 @@ struct BodyTrackerOptions {
   /// sqrt(dt * rate) times more (a random walk), at most max_diffusion_scale times, frames/s.
   double reference_fps = 30.0;
   double max_diffusion_scale = 3.0;
+  /// Hand re-detection ignores skin within this distance of the tracked face (the head with its
+  /// sides and neck), metres.
+  double face_exclusion_radius_m = 0.12;
   /// While a hand is lost, hand detection runs every this many frames (1 = every frame).
   int hand_redetect_interval = 1;
   /// Seed of all three filters (each derives its own stream).
