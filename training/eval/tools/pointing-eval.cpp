@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
       "estimator reported as `default` and used for target selection, cursor and guidance")(
       "threads", po::value(&options.threads)->default_value(options.threads), "folds run at once")(
       "no-plots", po::bool_switch(&no_plots), "do not run plots.py")(
+      "oracle-hand", po::bool_switch(&options.oracle_hand),
+      "diagnostic: non-HMM estimators use the labelled hand, not the cascade's choice")(
       "python", po::value<std::string>(),
       "Python interpreter for plots.py (default /usr/bin/python3)")(
       "quiet,q", po::bool_switch(&quiet), "warnings and errors only on stderr");
