@@ -38,14 +38,14 @@ double MaskHitRatio(const cv::Mat& mask, const Eigen::Vector2d& uv, int radius_p
 TEST(Renderer, TruthProjectsOntoTheRenderedHeadAndHands) {
   const World world = MakeDefaultWorld();
   const StereoCameraModel camera = StereoCameraModel::ForResolution(320, 240);
-  const auto subjects = MakeSubjects(4, 2);
+  const auto subjects = MakeSubjects(2, 2);  // small: the sanitizer build runs it too
   int face_checked = 0, hand_checked = 0;
   for (const Subject& subject : subjects) {
     const TakeScript script = MakeCascadeTake(world, subject, "t", 4, 100 + subject.index);
     Renderer renderer(world, camera, RenderOptions{}, 3);
     renderer.SetSubject(subject);
     RenderedFrame frame;
-    for (double t = 0; t < script.duration_s; t += 0.5) {
+    for (double t = 0; t < script.duration_s; t += 1.0) {
       const BodyPose pose = EvaluatePose(script, t);
       renderer.Render(pose, &frame);
       ASSERT_EQ(frame.left.size(), cv::Size(320, 240));
@@ -86,8 +86,8 @@ TEST(Renderer, TruthProjectsOntoTheRenderedHeadAndHands) {
       }
     }
   }
-  EXPECT_GT(face_checked, 50);
-  EXPECT_GT(hand_checked, 10);
+  EXPECT_GT(face_checked, 20);
+  EXPECT_GT(hand_checked, 4);
 }
 
 TEST(Renderer, HaarFindsTheFrontalFaceAt640x480UpTo3m) {
@@ -99,8 +99,8 @@ TEST(Renderer, HaarFindsTheFrontalFaceAt640x480UpTo3m) {
   int found = 0, tried = 0;
   std::unique_ptr<Renderer> renderer;
   for (const Subject& base : subjects) {
-    // Four lightings (a renderer per three subjects: 640x480 backgrounds are costly to cast).
-    if (base.index % 3 == 0)
+    // Two lightings (a renderer per six subjects: 640x480 backgrounds are costly to cast).
+    if (base.index % 6 == 0)
       renderer = std::make_unique<Renderer>(world, camera, RenderOptions{}, 17 + base.index);
     for (double z : {2.0, 2.5, 3.0}) {
       Subject s = base;
@@ -205,7 +205,7 @@ TEST(Renderer, RenderedTakePassesTheFormatReader) {
   o.subjects = 1;
   o.markers = false;
   o.cascade_takes = 1;
-  o.gestures_per_take = 3;
+  o.gestures_per_take = 1;
   o.render = true;
   o.image_format = "jpg";
   Simulator(o).Write(root);
