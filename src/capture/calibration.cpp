@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <opencv2/core/persistence.hpp>
 #include <stdexcept>
 
@@ -13,6 +15,15 @@ namespace {
 
 cv::FileStorage OpenForRead(const std::filesystem::path& yml) {
   if (!std::filesystem::exists(yml)) throw FileError(yml.string(), "", "file not found");
+  {
+    // OpenCV 4.6's YAML parser loops forever on a NUL byte (found by fuzzing): a text file has
+    // none.
+    std::ifstream in(yml, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find('\0') != std::string::npos) {
+      throw FileError(yml.string(), "", "binary data (a NUL byte) in a YAML file");
+    }
+  }
   try {
     cv::FileStorage fs(yml.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened())

@@ -165,5 +165,14 @@ TEST(CalibrationFile, AbsurdMatrixSizeIsRejectedBeforeAllocation) {
   ExpectFileError([&] { LoadCalibration(f); }, "huge.yml", "'K1'");
 }
 
+// Found by fuzzing: a NUL byte made OpenCV's YAML parser loop forever.
+TEST(CalibrationFile, NulByteIsAFileErrorNotAHang) {
+  const fs::path f = TempFile("nul.yml");
+  const std::string text(
+      "%YAML:1.0\n --\xff-\xd1hYAML:1.0\n- --\xff\xd1h ---\xff:-0:1\xff)\0\0\0\0\n-\n", 49);
+  std::ofstream(f, std::ios::binary) << text;
+  ExpectFileError([&] { LoadCalibration(f); }, "nul.yml", "NUL");
+}
+
 }  // namespace
 }  // namespace pointing::capture
