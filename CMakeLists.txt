@@ -41,7 +41,7 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 pkg_check_modules(LIBV4L2 REQUIRED IMPORTED_TARGET libv4l2)
 
 # Modules in data-flow order: nothing upstream links a module downstream.
-foreach(module common dataset capture detect track hmm direction pipeline sim)
+foreach(module common dataset capture detect track hmm direction sepo pipeline sim)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()
