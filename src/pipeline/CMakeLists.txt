@@ -1,5 +1,6 @@
 # The onboard process's event model, sinks and track-level recognizer.
-add_library(pointing_pipeline STATIC events.cpp sinks.cpp recognizer.cpp config.cpp evaluate.cpp)
+add_library(pointing_pipeline STATIC events.cpp sinks.cpp recognizer.cpp config.cpp evaluate.cpp
+  trace.cpp)
 add_library(pointing::pipeline ALIAS pointing_pipeline)
 target_include_directories(pointing_pipeline PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pointing_pipeline

@@ -37,12 +37,20 @@ std::unique_ptr<hmm::Cascade> Load(const std::filesystem::path& dir,
 
 }  // namespace
 
-CascadePhaseProvider::CascadePhaseProvider(const std::filesystem::path& models_dir)
-    : CascadePhaseProvider(models_dir, hmm::CascadeOptions{}) {}
+hmm::CascadeOptions CascadeOptionsFor(const dataset::Scene& scene, hmm::CascadeOptions base) {
+  base.body.floor_point_camera = scene.floor_point;
+  base.body.floor_normal_camera = scene.floor_normal.normalized();
+  return base;
+}
 
 CascadePhaseProvider::CascadePhaseProvider(const std::filesystem::path& models_dir,
                                            const hmm::CascadeOptions& options)
     : cascade_(Load(models_dir, options)) {}
+
+CascadePhaseProvider::CascadePhaseProvider(const std::filesystem::path& models_dir,
+                                           const dataset::Scene& scene,
+                                           const hmm::CascadeOptions& options)
+    : cascade_(Load(models_dir, CascadeOptionsFor(scene, options))) {}
 
 CascadePhaseProvider::~CascadePhaseProvider() = default;
 

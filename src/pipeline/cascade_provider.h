@@ -7,21 +7,28 @@
 #include <filesystem>
 #include <memory>
 
+#include "dataset/types.h"
+#include "hmm/cascade.h"
 #include "pipeline/recognizer.h"
-
-namespace pointing::hmm {
-class Cascade;
-struct CascadeOptions;
-}  // namespace pointing::hmm
 
 namespace pointing::pipeline {
 
+/// `base` with the scene's floor (a point and the unit upward normal) as the body estimate's
+/// floor, the same as training::BodyOptionsFor gives the cascade in training and evaluation:
+/// the body height then comes from the head's height above that floor, and "up" is its normal.
+/// Without it the cascade assumes a level camera and a 1.70 m person.
+hmm::CascadeOptions CascadeOptionsFor(const dataset::Scene& scene, hmm::CascadeOptions base = {});
+
 class CascadePhaseProvider final : public PhaseProvider {
  public:
-  /// Loads `models_dir`/hemisphere.yml and spotting.yml (hmm/model_io.h).
+  /// Loads `models_dir`/hemisphere.yml and spotting.yml (hmm/model_io.h); `options` as given
+  /// (no floor unless the caller set one: see CascadeOptionsFor).
   /// @throws pointing::FileError for a missing or malformed model file.
-  explicit CascadePhaseProvider(const std::filesystem::path& models_dir);
-  CascadePhaseProvider(const std::filesystem::path& models_dir, const hmm::CascadeOptions& options);
+  explicit CascadePhaseProvider(const std::filesystem::path& models_dir,
+                                const hmm::CascadeOptions& options = {});
+  /// The same with the scene's floor (CascadeOptionsFor(scene, options)).
+  CascadePhaseProvider(const std::filesystem::path& models_dir, const dataset::Scene& scene,
+                       const hmm::CascadeOptions& options = {});
   ~CascadePhaseProvider() override;
 
   std::string_view name() const override { return "cascade"; }

@@ -118,7 +118,7 @@ bool EvaluateTake(const dataset::Take& take, const dataset::Scene& scene,
   std::map<std::int64_t, const dataset::LabelRow*> label_of;
   for (const auto& l : *take.labels) label_of[l.frame] = &l;
 
-  auto provider = make_provider(take);
+  auto provider = make_provider(take, scene);
   report.provider = std::string(provider->name());
   Recognizer recognizer(scene, nullptr, options.recognizer);
   std::vector<std::pair<std::string, std::unique_ptr<direction::DirectionEstimator>>> estimators;

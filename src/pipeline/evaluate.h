@@ -76,7 +76,9 @@ struct EvaluationReport {
   nlohmann::json ToJson() const;
 };
 
-using ProviderFactory = std::function<std::unique_ptr<PhaseProvider>(const dataset::Take&)>;
+/// A fresh provider for one take in its scene (the cascade needs the scene's floor).
+using ProviderFactory =
+    std::function<std::unique_ptr<PhaseProvider>(const dataset::Take&, const dataset::Scene&)>;
 
 /// Adds one labelled take to `report` (takes without labels are skipped and return false).
 bool EvaluateTake(const dataset::Take& take, const dataset::Scene& scene,

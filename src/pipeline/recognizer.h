@@ -63,9 +63,10 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const direction::EstimatorOptions& options);
 
 struct RecognizerOptions {
-  /// Direction estimator (direction/estimators.h names). `hmm` is the paper's method; the
-  /// evaluation (issue 7) decides the shipped default.
-  std::string estimator = "hmm";
+  /// Direction estimator (direction/estimators.h names). Default `hmm_posterior`: the lowest
+  /// direction error of the six in the leave-one-subject-out evaluation (docs/results.md) and on
+  /// rendered takes (docs/direction.md); `hmm` is the paper's eq. 3.
+  std::string estimator = "hmm_posterior";
   /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
   std::string fallback_estimator = "head_hand";
   direction::EstimatorOptions estimators;

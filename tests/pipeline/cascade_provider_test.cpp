@@ -42,5 +42,45 @@ TEST(CascadePhaseProvider, ShippedModelsGiveMappedHandOnTheHemisphere) {
   EXPECT_EQ(r.summary().frames, 30);
 }
 
+TEST(CascadeOptionsFor, TakesTheScenesFloorWithAUnitNormal) {
+  dataset::Scene scene = ExampleScene();
+  scene.floor_point = {0.0, 1.2, 0.0};
+  scene.floor_normal = {0.0, -2.0, 0.0};  // not unit in the file: normalised
+  hmm::CascadeOptions base;
+  base.reset_after_s = 2.5;
+  const hmm::CascadeOptions o = CascadeOptionsFor(scene, base);
+  ASSERT_TRUE(o.body.floor_point_camera && o.body.floor_normal_camera);
+  EXPECT_TRUE(o.body.floor_point_camera->isApprox(Eigen::Vector3d(0.0, 1.2, 0.0)));
+  EXPECT_TRUE(o.body.floor_normal_camera->isApprox(Eigen::Vector3d(0.0, -1.0, 0.0)));
+  EXPECT_DOUBLE_EQ(o.reset_after_s, 2.5);  // the rest of `base` is kept
+}
+
+// With the scene, the body height (hence the arm length, the hemisphere's radius) comes from
+// the head's height above the floor, as in training (training::BodyOptionsFor); without it the
+// default 1.70 m person is assumed.
+TEST(CascadePhaseProvider, SceneFloorSetsTheArmLength) {
+  if (!std::filesystem::exists(kModels / "hemisphere.yml")) GTEST_SKIP() << "no models/ yet";
+  const dataset::Scene scene = ExampleScene();  // floor y = 1.3 m; the head is at y = -0.35 m
+  const auto take = Take({-2.2, -0.5, 2.0}, Task::kTargetSelection, "picture_frame");
+  const hmm::BodyOptions body;
+  auto last_arm = [&](CascadePhaseProvider& provider) {
+    std::optional<double> arm;
+    for (const auto& row : take.tracks) {
+      const PhaseEstimate e = provider.Step(row);
+      if (e.arm_length_m) arm = e.arm_length_m;
+    }
+    return arm;
+  };
+  CascadePhaseProvider with_floor(kModels, scene);
+  const auto arm = last_arm(with_floor);
+  ASSERT_TRUE(arm);
+  const double height_m = (1.3 - -0.35) / body.face_height_ratio;  // the head does not move
+  EXPECT_NEAR(*arm, body.arm_length_ratio * height_m, 1e-6);
+  CascadePhaseProvider without(kModels);
+  const auto arm_default = last_arm(without);
+  ASSERT_TRUE(arm_default);
+  EXPECT_NEAR(*arm_default, body.arm_length_ratio * body.default_height_m, 1e-6);
+}
+
 }  // namespace
 }  // namespace pointing::pipeline

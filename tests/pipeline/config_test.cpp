@@ -43,7 +43,7 @@ TEST_F(ConfigFile, PartialFileKeepsOtherDefaults) {
   EXPECT_DOUBLE_EQ(o.task.angular_tolerance_deg, 3.0);
   EXPECT_EQ(o.estimator, RecognizerOptions{}.estimator);
   EXPECT_DOUBLE_EQ(o.events.stable_s, EventGeneratorOptions{}.stable_s);
-  EXPECT_EQ(LoadRecognizerOptions(Write("")).estimator, "hmm");
+  EXPECT_EQ(LoadRecognizerOptions(Write("")).estimator, "hmm_posterior");
 }
 
 void ExpectKeyError(const std::filesystem::path& path, const std::string& key,

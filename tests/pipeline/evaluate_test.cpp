@@ -17,7 +17,9 @@ dataset::Take ToTake(const SyntheticTake& s, std::string name) {
 }
 
 ProviderFactory Labels() {
-  return [](const dataset::Take& t) { return std::make_unique<LabelPhaseProvider>(*t.labels); };
+  return [](const dataset::Take& t, const dataset::Scene&) {
+    return std::make_unique<LabelPhaseProvider>(*t.labels);
+  };
 }
 
 TEST(Sample, MeanAndMedian) {

@@ -74,7 +74,8 @@ TEST(Recognizer, CursorEventsForTheScreenGesture) {
 }
 
 TEST(Recognizer, MappedHandFromTheProviderIsUsed) {
-  // A provider that reports a mapped hand straight towards the tv centre.
+  // A provider that reports a mapped posterior hand straight towards the tv centre (what the
+  // default estimator `hmm_posterior` uses) and a plain mapped hand towards u = 0.75.
   class Fixed final : public PhaseProvider {
    public:
     std::string_view name() const override { return "fixed"; }
@@ -82,19 +83,29 @@ TEST(Recognizer, MappedHandFromTheProviderIsUsed) {
       PhaseEstimate e;
       e.phase = Phase::kPointTo;
       e.pointing_hand = Hand::kRight;
-      e.mapped_hand_camera =
+      e.mapped_hand_posterior_camera =
           *row.head + 0.6 * (Eigen::Vector3d(1.6, 0.0, 0.825) - *row.head).normalized();
+      e.mapped_hand_camera =
+          *row.head + 0.6 * (Eigen::Vector3d(1.375, 0.0, 0.825) - *row.head).normalized();
       return e;
     }
   };
   const auto take = Take({-2.2, -0.5, 2.0}, Task::kTargetSelection, "picture_frame");
   Recognizer r(ExampleScene(), std::make_unique<Fixed>());
   const auto f = r.Process(take.tracks[20]);
-  EXPECT_EQ(f.estimator_used, "hmm");
+  EXPECT_EQ(f.estimator_used, "hmm_posterior");
   ASSERT_TRUE(f.task);
   EXPECT_EQ(f.task->task, Task::kVirtualMouse);
   EXPECT_NEAR(f.task->cursor->u, 0.5, 1e-9);
   ASSERT_TRUE(r.X_robot_camera());
+  // `hmm` takes the plain mapped hand.
+  RecognizerOptions o;
+  o.estimator = "hmm";
+  Recognizer plain(ExampleScene(), std::make_unique<Fixed>(), o);
+  const auto g = plain.Process(take.tracks[20]);
+  EXPECT_EQ(g.estimator_used, "hmm");
+  ASSERT_TRUE(g.task && g.task->cursor);
+  EXPECT_NEAR(g.task->cursor->u, 0.75, 1e-9);  // u along up x normal = -x: (2.05 - 1.375) / 0.9
 }
 
 TEST(Recognizer, BadOptionsThrow) {

@@ -20,6 +20,7 @@
 #include "pipeline/evaluate.h"
 #include "pipeline/recognizer.h"
 #include "pipeline/sinks.h"
+#include "pipeline/trace.h"
 #ifdef POINTING_HAVE_CASCADE
 #include "pipeline/cascade_provider.h"
 #endif
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
     ("estimator", po::value<std::string>(), "direction estimator, overrides the config")
     ("events", po::value<std::string>(), "stdout | FILE | udp://HOST:PORT (default stdout, none with --evaluate -)")
     ("evaluate", po::value<std::string>(), "write per-estimator scores (JSON) to FILE or - (stdout)")
+    ("trace", po::value<std::string>(), "per-frame CSV trace (pipeline/trace.h) of a single take")
     ("print-config", "print the effective options as YAML and exit");
   // clang-format on
   try {
@@ -127,7 +129,8 @@ int main(int argc, char** argv) {
     }
     pipeline::ProviderFactory factory;
     if (phases == "labels") {
-      factory = [](const dataset::Take& take) -> std::unique_ptr<pipeline::PhaseProvider> {
+      factory = [](const dataset::Take& take,
+                   const dataset::Scene&) -> std::unique_ptr<pipeline::PhaseProvider> {
         if (!take.labels)
           throw FileError((take.dir / "labels.csv").string(), "", "missing (--phases labels)");
         return std::make_unique<pipeline::LabelPhaseProvider>(*take.labels);
@@ -135,8 +138,9 @@ int main(int argc, char** argv) {
     } else if (phases == "cascade") {
 #ifdef POINTING_HAVE_CASCADE
       pipeline::CascadePhaseProvider probe(models);  // fail early on bad model files
-      factory = [models](const dataset::Take&) -> std::unique_ptr<pipeline::PhaseProvider> {
-        return std::make_unique<pipeline::CascadePhaseProvider>(models);
+      factory = [models](const dataset::Take&,
+                         const dataset::Scene& scene) -> std::unique_ptr<pipeline::PhaseProvider> {
+        return std::make_unique<pipeline::CascadePhaseProvider>(models, scene);
       };
 #else
       throw std::invalid_argument("--phases cascade: built without src/hmm");
@@ -152,6 +156,12 @@ int main(int argc, char** argv) {
       sink = pipeline::OpenSink(vm["events"].as<std::string>());
     } else if (!evaluate_to_stdout) {
       sink = pipeline::OpenSink("stdout");
+    }
+
+    std::unique_ptr<pipeline::TraceWriter> trace;
+    if (vm.count("trace")) {
+      if (input.takes.size() != 1) throw std::invalid_argument("--trace needs exactly one take");
+      trace = std::make_unique<pipeline::TraceWriter>(vm["trace"].as<std::string>());
     }
 
     std::signal(SIGINT, OnSignal);
@@ -172,11 +182,12 @@ int main(int argc, char** argv) {
       if (vm.count("evaluate") &&
           !pipeline::EvaluateTake(take, scene, factory, eval_options, report))
         spdlog::warn("{}: no labels.csv, not evaluated", take.dir.string());
-      pipeline::Recognizer recognizer(scene, factory(take), options);
+      pipeline::Recognizer recognizer(scene, factory(take, scene), options);
       for (const auto& row : take.tracks) {
         if (g_stop) break;
         const auto frame = recognizer.Process(row);
         ++frames;
+        if (trace) trace->Write(frame);
         if (!sink) continue;
         for (const auto& e : frame.events) {
           nlohmann::json j = pipeline::ToJson(e, recognizer.X_robot_camera());

@@ -33,6 +33,7 @@
 #include "pipeline/config.h"
 #include "pipeline/recognizer.h"
 #include "pipeline/sinks.h"
+#include "pipeline/trace.h"
 #include "track/body_tracker.h"
 
 namespace fs = std::filesystem;
@@ -177,6 +178,7 @@ int Run(int argc, char** argv) {
     ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the particle filters")
     ("show", "show the overlay in an OpenCV window")
     ("overlay", po::value<std::string>(), "write the overlay: FILE.mp4/.avi, or a folder for PNGs")
+    ("trace", po::value<std::string>(), "per-frame CSV trace of the recognizer (pipeline/trace.h)")
     ("print-config", "print the effective recognizer options as YAML and exit")
     ("verbose,v", "debug logging");
   // clang-format on
@@ -245,9 +247,13 @@ int Run(int argc, char** argv) {
   tracker_options.seed = vm["seed"].as<std::uint64_t>();
   track::BodyTracker tracker(camera, tracker_options);
   pipeline::Recognizer recognizer(
-      scene, std::make_unique<pipeline::CascadePhaseProvider>(vm["models"].as<std::string>()),
+      scene,
+      std::make_unique<pipeline::CascadePhaseProvider>(vm["models"].as<std::string>(), scene),
       options);
   auto sink = pipeline::OpenSink(vm["events"].as<std::string>());
+  std::unique_ptr<pipeline::TraceWriter> trace;
+  if (vm.count("trace"))
+    trace = std::make_unique<pipeline::TraceWriter>(vm["trace"].as<std::string>());
   spdlog::info("{} -> {} ({}x{}, f={:.0f} px, baseline {:.3f} m, {} objects, estimator {})",
                source->Describe(), sink->destination(), camera.width, camera.height,
                camera.focal_px, camera.baseline_m, scene.objects.size(), options.estimator);
@@ -299,6 +305,7 @@ int Run(int argc, char** argv) {
     const pipeline::RecognizedFrame recognized = recognizer.Process(row);
     for (const auto& event : recognized.events)
       sink->Write(pipeline::ToJson(event, recognizer.X_robot_camera()));
+    if (trace) trace->Write(recognized);
     frame_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     ++frames;
