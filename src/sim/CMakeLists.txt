@@ -1,5 +1,6 @@
 # Owned by the simulator work (issue 3).
-add_library(pointing_sim STATIC world.cpp person.cpp script.cpp noise.cpp simulator.cpp check.cpp renderer.cpp)
+add_library(pointing_sim STATIC world.cpp person.cpp script.cpp noise.cpp simulator.cpp check.cpp renderer.cpp
+  sepo_scenes.cpp)
 add_library(pointing::sim ALIAS pointing_sim)
 target_include_directories(pointing_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pointing_sim
