@@ -178,6 +178,8 @@ int Run(int argc, char** argv) {
     ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the particle filters")
     ("show", "show the overlay in an OpenCV window")
     ("overlay", po::value<std::string>(), "write the overlay: FILE.mp4/.avi, or a folder for PNGs")
+    ("tracks", po::value<std::string>(),
+     "write the tracker's rows as fed to the cascade (a tracks.csv) on exit")
     ("trace", po::value<std::string>(), "per-frame CSV trace of the recognizer (pipeline/trace.h)")
     ("print-config", "print the effective recognizer options as YAML and exit")
     ("verbose,v", "debug logging");
@@ -272,6 +274,8 @@ int Run(int argc, char** argv) {
   capture::StereoFrame frame;
   cv::Mat left, right, canvas;
   std::vector<double> frame_ms;
+  const bool keep_tracks = vm.count("tracks") > 0;
+  std::vector<dataset::TrackRow> tracks;
   std::int64_t frames = 0, timeouts = 0;
   double last_time_s = -1e300;
   const auto start = std::chrono::steady_clock::now();
@@ -303,6 +307,7 @@ int Run(int argc, char** argv) {
     if (row.time_s <= last_time_s) row.time_s = std::nextafter(last_time_s, 1e300);
     last_time_s = row.time_s;
     const pipeline::RecognizedFrame recognized = recognizer.Process(row);
+    if (keep_tracks) tracks.push_back(row);
     for (const auto& event : recognized.events)
       sink->Write(pipeline::ToJson(event, recognizer.X_robot_camera()));
     if (trace) trace->Write(recognized);
@@ -340,6 +345,11 @@ int Run(int argc, char** argv) {
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (keep_tracks) {
+    dataset::TrackWriteOptions write;
+    write.shoulders = true;
+    dataset::WriteTracks(vm["tracks"].as<std::string>(), tracks, write);
+  }
   const auto summary = recognizer.summary();
   const auto& stats = source->stats();
   spdlog::info(
