@@ -23,6 +23,7 @@ struct Primitive {
   enum class Kind : std::uint8_t { kEllipsoid, kCapsule } kind = Kind::kCapsule;
   Material material = Material::kSkin;
   std::uint8_t mask = 0;
+  std::uint8_t person = 0;                          // index into Impl::people
   Vec3f c = Vec3f::Zero();                          // ellipsoid centre
   Eigen::Matrix3f M = Eigen::Matrix3f::Identity();  // ellipsoid: offset -> unit-sphere coordinates
   Vec3f a = Vec3f::Zero(), b = Vec3f::Zero();       // capsule axis
@@ -111,10 +112,15 @@ struct Renderer::Impl {
   cv::Mat background_depth[2];  // CV_32F ray distance
   cv::Mat background_mask;      // zeros
   cv::Mat face_photo_luma;      // CV_32F, face crop, mean skin = 1
-  cv::Mat face_texture;         // CV_32FC3 RGB, tinted to the subject
   cv::Mat noise_pool;           // CV_16SC3, 2x the image, sensor noise
-  Subject subject;
-  Vec3f skin, shirt, trousers, hair, shoes{0.06f, 0.05f, 0.05f};
+  // One person's looks: [0] the tracked person, then the bystanders.
+  struct Appearance {
+    Subject subject;
+    Vec3f skin, shirt, trousers, hair;
+    cv::Mat face_texture;  // CV_32FC3 RGB, tinted to the subject
+  };
+  std::vector<Appearance> people;
+  const Vec3f shoes{0.06f, 0.05f, 0.05f};
   std::vector<Primitive> prims;
   // Face texture placement on the head (unit-sphere coordinates of the head ellipsoid).
   float face_half_width, face_half_height, face_center_y, hair_line;
@@ -282,12 +288,15 @@ struct Renderer::Impl {
     }
   }
 
-  void SetSubject(const Subject& s) {
-    subject = s;
-    skin = s.skin_rgb.cast<float>();
-    shirt = s.shirt_rgb.cast<float>();
-    trousers = s.trousers_rgb.cast<float>();
-    hair = s.hair_rgb.cast<float>();
+  Appearance MakeAppearance(const Subject& s) const {
+    Appearance a;
+    a.subject = s;
+    a.skin = s.skin_rgb.cast<float>();
+    a.shirt = s.shirt_rgb.cast<float>();
+    a.trousers = s.trousers_rgb.cast<float>();
+    a.hair = s.hair_rgb.cast<float>();
+    const Vec3f& skin = a.skin;
+    cv::Mat& face_texture = a.face_texture;
     face_texture.create(face_photo_luma.size(), CV_32FC3);
     for (int y = 0; y < face_photo_luma.rows; ++y) {
       for (int x = 0; x < face_photo_luma.cols; ++x) {
@@ -297,9 +306,10 @@ struct Renderer::Impl {
                       std::min(1.0f, l * skin.z()));
       }
     }
+    return a;
   }
 
-  Vec3f SampleFace(float tu, float tv) const {
+  static Vec3f SampleFace(const cv::Mat& face_texture, float tu, float tv) {
     const float x = tu * (face_texture.cols - 1), y = tv * (face_texture.rows - 1);
     const int x0 = std::clamp(static_cast<int>(x), 0, face_texture.cols - 2);
     const int y0 = std::clamp(static_cast<int>(y), 0, face_texture.rows - 2);
@@ -315,6 +325,7 @@ struct Renderer::Impl {
   void AddCapsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, Material m,
                   std::uint8_t mask) {
     Primitive p;
+    p.person = building_person;
     p.kind = Primitive::Kind::kCapsule;
     p.material = m;
     p.mask = mask;
@@ -329,6 +340,7 @@ struct Renderer::Impl {
   void AddEllipsoid(const Eigen::Vector3d& c, const Eigen::Matrix3d& axes,
                     const Eigen::Vector3d& radii, Material m, std::uint8_t mask) {
     Primitive p;
+    p.person = building_person;
     p.kind = Primitive::Kind::kEllipsoid;
     p.material = m;
     p.mask = mask;
@@ -341,9 +353,12 @@ struct Renderer::Impl {
     prims.push_back(p);
   }
 
-  void BuildPrimitives(const BodyPose& pose) {
-    prims.clear();
-    const double k = subject.height_m / 1.75;
+  // Appends the primitives of people[person] in `pose`; a bystander's pixels are all labelled
+  // kMaskOtherPerson.
+  void BuildPrimitives(const BodyPose& pose, std::uint8_t person) {
+    building_person = person;
+    const std::size_t first = prims.size();
+    const double k = people[person].subject.height_m / 1.75;
     const Eigen::Matrix3d& R = pose.R_body;
     AddEllipsoid(pose.head_center, pose.R_head, pose.head_radii, Material::kHead, kMaskFace);
     AddCapsule(pose.neck, pose.head_center - 0.05 * k * R.col(1), 0.05 * k, Material::kSkin,
@@ -375,10 +390,16 @@ struct Renderer::Impl {
                  kMaskBody);
     }
     // Hair: a cap over the top and back of the head is part of the head shading (Material kHead).
+    if (person > 0) {
+      for (std::size_t i = first; i < prims.size(); ++i) prims[i].mask = kMaskOtherPerson;
+    }
   }
 
   // *photo_weight: how much of the face photo is used (its own shading is baked in).
-  Vec3f HeadAlbedo(const BodyPose& pose, const Vec3f& p, bool* is_hair, float* photo_weight) const {
+  Vec3f HeadAlbedo(const BodyPose& pose, const Appearance& look, const Vec3f& p, bool* is_hair,
+                   float* photo_weight) const {
+    const Vec3f& hair = look.hair;
+    const Vec3f& skin = look.skin;
     *photo_weight = 0.0f;
     const Eigen::Matrix3f Rh = pose.R_head.cast<float>();
     const Vec3f q = Rh.transpose() * (p - pose.head_center.cast<float>());
@@ -396,13 +417,19 @@ struct Renderer::Impl {
       const float w =
           std::clamp((z - 0.2f) / 0.3f, 0.0f, 1.0f) * std::clamp((1.0f - r) / 0.25f, 0.0f, 1.0f);
       *photo_weight = w;
-      return w * SampleFace(tu, tv) + (1 - w) * skin;
+      return w * SampleFace(look.face_texture, tu, tv) + (1 - w) * skin;
     }
     return skin;
   }
 
-  void Render(const BodyPose& pose, RenderedFrame* out) {
-    BuildPrimitives(pose);
+  // poses[i] is people[i]'s pose (nullptr: not in the room); `blanks` are the textureless
+  // regions active in this frame.
+  void Render(const std::vector<const BodyPose*>& poses, const std::vector<BlankRegion>& blanks,
+              RenderedFrame* out) {
+    prims.clear();
+    for (std::size_t i = 0; i < poses.size() && i < people.size(); ++i) {
+      if (poses[i] != nullptr) BuildPrimitives(*poses[i], static_cast<std::uint8_t>(i));
+    }
     const int W = camera.width_px, H = camera.height_px;
     const float f = static_cast<float>(camera.focal_px);
     for (int cam = 0; cam < 2; ++cam) {
@@ -446,12 +473,14 @@ struct Renderer::Impl {
             }
             Vec3f albedo = Vec3f::Zero();
             std::uint8_t label = prim.mask;
+            const Appearance& look = people[prim.person];
+            const BodyPose& pose = *poses[prim.person];
             switch (prim.material) {
               case Material::kHead: {
                 bool is_hair = false;
                 float photo = 0.0f;
-                albedo = HeadAlbedo(pose, p, &is_hair, &photo);
-                if (is_hair) label = kMaskBody;
+                albedo = HeadAlbedo(pose, look, p, &is_hair, &photo);
+                if (is_hair && label == kMaskFace) label = kMaskBody;
                 // The photo carries the face's own shading: light it as one surface facing
                 // the head's forward direction, so shading is not applied twice.
                 if (photo > 0) {
@@ -461,13 +490,13 @@ struct Renderer::Impl {
                 break;
               }
               case Material::kSkin:
-                albedo = skin;
+                albedo = look.skin;
                 break;
               case Material::kShirt:
-                albedo = shirt * (0.85f + 0.15f * ValueNoise(p * 80.0f, texture_seed + 31));
+                albedo = look.shirt * (0.85f + 0.15f * ValueNoise(p * 80.0f, texture_seed + 31));
                 break;
               case Material::kTrousers:
-                albedo = trousers * (0.85f + 0.15f * ValueNoise(p * 80.0f, texture_seed + 37));
+                albedo = look.trousers * (0.85f + 0.15f * ValueNoise(p * 80.0f, texture_seed + 37));
                 break;
               case Material::kShoes:
                 albedo = shoes;
@@ -494,9 +523,33 @@ struct Renderer::Impl {
       const int ox = rng.Int(0, W - 1), oy = rng.Int(0, H - 1);
       cv::Mat noisy;
       cv::add(image, noise_pool(cv::Rect(ox, oy, W, H)), noisy, cv::noArray(), CV_8UC3);
+      for (const BlankRegion& b : blanks) Blank(b, cam, depth, &noisy, mask);
       (cam == 0 ? out->left : out->right) = noisy;
     }
   }
+
+  // A flat grey rectangle: all of it, or only where no person was cast (depth of the room).
+  void Blank(const BlankRegion& b, int cam, const cv::Mat& depth, cv::Mat* image,
+             cv::Mat* mask) const {
+    const int W = camera.width_px, H = camera.height_px;
+    const int u0 = std::clamp(static_cast<int>(std::lround(b.u0 * W)), 0, W);
+    const int u1 = std::clamp(static_cast<int>(std::lround(b.u1 * W)), 0, W);
+    const int v0 = std::clamp(static_cast<int>(std::lround(b.v0 * H)), 0, H);
+    const int v1 = std::clamp(static_cast<int>(std::lround(b.v1 * H)), 0, H);
+    const auto grey = static_cast<std::uint8_t>(std::clamp(b.grey, 0, 255));
+    for (int v = v0; v < v1; ++v) {
+      const float* d = depth.ptr<float>(v);
+      const float* room = background_depth[cam].ptr<float>(v);
+      cv::Vec3b* px = image->ptr<cv::Vec3b>(v);
+      for (int u = u0; u < u1; ++u) {
+        if (b.background_only && d[u] < room[u]) continue;  // a person is in front
+        px[u] = cv::Vec3b(grey, grey, grey);
+        if (mask != nullptr && !b.background_only) mask->at<std::uint8_t>(v, u) = kMaskNoTexture;
+      }
+    }
+  }
+
+  std::uint8_t building_person = 0;
 };
 
 Renderer::Renderer(const World& world, const StereoCameraModel& camera,
@@ -507,18 +560,46 @@ Renderer::Renderer(const World& world, const StereoCameraModel& camera,
 
 Renderer::~Renderer() = default;
 
-void Renderer::SetSubject(const Subject& subject) { impl_->SetSubject(subject); }
+void Renderer::SetSubject(const Subject& subject) {
+  impl_->people.resize(1);
+  impl_->people[0] = impl_->MakeAppearance(subject);
+}
+
+void Renderer::SetBystanders(const std::vector<Subject>& bystanders) {
+  POINTING_CHECK(!impl_->people.empty(),
+                 "Renderer::SetSubject must be called before SetBystanders");
+  impl_->people.resize(1);
+  for (const Subject& s : bystanders) impl_->people.push_back(impl_->MakeAppearance(s));
+}
 
 void Renderer::Render(const BodyPose& pose, RenderedFrame* frame) {
-  POINTING_CHECK(!impl_->face_texture.empty(), "Renderer::SetSubject must be called before Render");
-  impl_->Render(pose, frame);
+  POINTING_CHECK(!impl_->people.empty(), "Renderer::SetSubject must be called before Render");
+  impl_->Render({&pose}, {}, frame);
+}
+
+void Renderer::RenderScene(const BodyPose* pose, const std::vector<const BodyPose*>& bystanders,
+                           const std::vector<BlankRegion>& blanks, RenderedFrame* frame) {
+  POINTING_CHECK(!impl_->people.empty(), "Renderer::SetSubject must be called before Render");
+  POINTING_CHECK(bystanders.size() + 1 == impl_->people.size(),
+                 "one bystander pose per SetBystanders subject");
+  std::vector<const BodyPose*> poses = {pose};
+  poses.insert(poses.end(), bystanders.begin(), bystanders.end());
+  impl_->Render(poses, blanks, frame);
 }
 
 void Renderer::WriteTakeImages(const std::filesystem::path& dir, const TakeScript& script,
                                const std::vector<dataset::TrackRow>& tracks,
-                               const std::vector<BodyPose>& poses, dataset::FrameIndex* index) {
+                               const std::vector<BodyPose>& poses, dataset::FrameIndex* index,
+                               const std::vector<std::vector<BodyPose>>& bystander_poses) {
   POINTING_CHECK(tracks.size() == poses.size(), "one pose per track row");
+  POINTING_CHECK(bystander_poses.size() == script.bystanders.size(),
+                 "one pose sequence per bystander");
+  for (const auto& b : bystander_poses)
+    POINTING_CHECK(b.size() == poses.size(), "one pose per frame");
   SetSubject(script.subject);
+  std::vector<Subject> others;
+  for (const TakeScript& b : script.bystanders) others.push_back(b.subject);
+  SetBystanders(others);
   for (const char* sub : {"left", "right", "masks"}) std::filesystem::create_directories(dir / sub);
   const std::string ext = options_.image_format == "jpg" ? ".jpg" : ".png";
   std::vector<int> params;
@@ -530,8 +611,15 @@ void Renderer::WriteTakeImages(const std::filesystem::path& dir, const TakeScrip
   index->rgbd = false;
   index->rows.clear();
   RenderedFrame frame;
+  std::vector<const BodyPose*> bystanders(bystander_poses.size());
+  std::vector<BlankRegion> blanks;
   for (std::size_t k = 0; k < poses.size(); ++k) {
-    Render(poses[k], &frame);
+    for (std::size_t b = 0; b < bystanders.size(); ++b) bystanders[b] = &bystander_poses[b][k];
+    blanks.clear();
+    for (const BlankRegion& b : script.blanks) {
+      if (tracks[k].time_s >= b.t0 && tracks[k].time_s < b.t1) blanks.push_back(b);
+    }
+    RenderScene(script.person_present ? &poses[k] : nullptr, bystanders, blanks, &frame);
     char name[32];
     std::snprintf(name, sizeof(name), "%06lld", static_cast<long long>(tracks[k].frame));
     const std::string left = "left/" + std::string(name) + ext,
@@ -561,7 +649,8 @@ void Simulator::RenderTake(const std::filesystem::path& dir, const SimulatedTake
                                  std::hash<std::string>{}(simulated.script.name)});
   Renderer renderer(world_, camera_, render_options, seed);
   dataset::FrameIndex index;
-  renderer.WriteTakeImages(dir, simulated.script, simulated.take.tracks, simulated.poses, &index);
+  renderer.WriteTakeImages(dir, simulated.script, simulated.take.tracks, simulated.poses, &index,
+                           simulated.bystander_poses);
   take->frames = index;
   capture::SaveCalibration(dir / "calibration.yml", camera_.ToCalibration());
   take->has_calibration = true;

@@ -26,11 +26,13 @@ namespace pointing::sim {
 /// Values of the per-frame skin masks (masks/NNNNNN.png, left image).
 enum MaskValue : std::uint8_t {
   kMaskBackground = 0,
-  kMaskFace = 1,       ///< skin of the head (the face and its sides)
-  kMaskLeftHand = 2,   ///< the person's left hand
-  kMaskRightHand = 3,  ///< the person's right hand
-  kMaskNeck = 4,       ///< other visible skin (neck)
-  kMaskBody = 5,       ///< the rest of the person (clothes, hair, shoes)
+  kMaskFace = 1,         ///< skin of the head (the face and its sides)
+  kMaskLeftHand = 2,     ///< the person's left hand
+  kMaskRightHand = 3,    ///< the person's right hand
+  kMaskNeck = 4,         ///< other visible skin (neck)
+  kMaskBody = 5,         ///< the rest of the person (clothes, hair, shoes)
+  kMaskOtherPerson = 6,  ///< any part of a bystander (fault scenario two_people)
+  kMaskNoTexture = 7,    ///< a blanked, textureless region (fault scenario depth_missing)
 };
 
 struct RenderOptions {
@@ -76,13 +78,21 @@ class Renderer {
 
   /// Sets the person (skin tint of the face texture, clothes). Call before Render.
   void SetSubject(const Subject& subject);
-  /// Renders one frame of the current subject in `pose`.
+  /// Sets the other people of the following frames (after SetSubject, which clears them).
+  void SetBystanders(const std::vector<Subject>& bystanders);
+  /// Renders one frame of the current subject in `pose` (no bystanders).
   void Render(const BodyPose& pose, RenderedFrame* frame);
+  /// Renders one frame: the subject in `pose` (nullptr: nobody), one pose per bystander, and
+  /// the textureless regions `blanks` (their times are not checked here).
+  void RenderScene(const BodyPose* pose, const std::vector<const BodyPose*>& bystanders,
+                   const std::vector<BlankRegion>& blanks, RenderedFrame* frame);
   /// Renders every pose of a take into dir/left, dir/right, dir/masks and fills `index`
-  /// (frame, time_s from `tracks`, relative paths).
+  /// (frame, time_s from `tracks`, relative paths), with the script's fault content: no person
+  /// when !person_present, its bystanders (one pose sequence each) and its blank regions.
   void WriteTakeImages(const std::filesystem::path& dir, const TakeScript& script,
                        const std::vector<dataset::TrackRow>& tracks,
-                       const std::vector<BodyPose>& poses, dataset::FrameIndex* index);
+                       const std::vector<BodyPose>& poses, dataset::FrameIndex* index,
+                       const std::vector<std::vector<BodyPose>>& bystander_poses = {});
 
   const StereoCameraModel& camera() const { return camera_; }
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <stdexcept>
 
 #include "common/check.h"
 #include "sim/random.h"
@@ -159,6 +161,31 @@ ArmTarget ModeTarget(const TakeScript& script, const Torso& torso, int side, Arm
       out = AimTarget(s, torso, g, g.TargetAt(t));
       break;
     }
+    case ArmMode::kCross:
+      // Wrist in front of the other side of the chest; the right hand higher and further
+      // forward, so the two pass each other without touching.
+      out.wrist = torso.chest + local(-sign * 0.16, sign > 0 ? 0.08 : 0.0, sign > 0 ? 0.3 : 0.22);
+      out.hand_dir = local(-sign, 0.2, 0.4).normalized();
+      out.pole = local(sign, -1, 0).normalized();
+      break;
+    case ArmMode::kReachOut: {
+      // The arm stretched out sideways at shoulder height.
+      const double arm = s.upper_arm_m + s.forearm_m;
+      out.wrist = shoulder + local(sign * 0.97 * arm, 0.05, 0.1);
+      out.hand_dir = local(sign, 0.05, 0.1).normalized();
+      out.pole = local(0, -1, -0.3).normalized();
+      break;
+    }
+    case ArmMode::kCoverFace: {
+      // The hand centroid 10 cm in front of the face on its line of sight to the camera,
+      // fingers up: the palm hides the middle of the face.
+      const Eigen::Vector3d to_camera = (-torso.head_center).normalized();
+      const Eigen::Vector3d centroid = torso.head_center + 0.195 * to_camera;
+      out.hand_dir = local(-sign * 0.15, 1, 0).normalized();
+      out.wrist = centroid - 0.35 * s.hand_m * out.hand_dir;
+      out.pole = local(sign, -1, 0).normalized();
+      break;
+    }
   }
   return out;
 }
@@ -281,20 +308,24 @@ class ScriptBuilder {
                                       : ArmMode::kClasp;
       const double go = rng_.Uniform(0.5, 0.9), back = rng_.Uniform(0.5, 0.9);
       const double hold = std::max(0.2, duration - go - back);
-      const double t0 = t_;
-      AddArm(side, {t0, t0 + go, ArmMode::kRest, mode, -1});
-      AddArm(side, {t0 + go, t0 + go + hold, mode, mode, -1});
-      AddArm(side, {t0 + go + hold, t0 + go + hold + back, mode, ArmMode::kRest, -1});
-      if (mode == ArmMode::kClasp) {  // both hands
-        AddArm(1 - side, {t0, t0 + go, ArmMode::kRest, mode, -1});
-        AddArm(1 - side, {t0 + go, t0 + go + hold, mode, mode, -1});
-        AddArm(1 - side, {t0 + go + hold, t0 + go + hold + back, mode, ArmMode::kRest, -1});
-      }
-      t_ = t0 + go + hold + back;
-      Rest(0.0);
+      ArmAction(side, mode == ArmMode::kClasp, mode, go, hold, back);  // clasp: both hands
       return;
     }
     t_ += duration;
+    Rest(0.0);
+  }
+
+  // From now: the arm `side` (and the other one if `both`) goes from rest to `mode` over `go`
+  // seconds, holds it for `hold` and returns over `back`; the builder's time moves past it.
+  void ArmAction(int side, bool both, ArmMode mode, double go, double hold, double back) {
+    const double t0 = t_;
+    for (int s : {side, 1 - side}) {
+      if (s != side && !both) continue;
+      AddArm(s, {t0, t0 + go, ArmMode::kRest, mode, -1});
+      AddArm(s, {t0 + go, t0 + go + hold, mode, mode, -1});
+      AddArm(s, {t0 + go + hold, t0 + go + hold + back, mode, ArmMode::kRest, -1});
+    }
+    t_ = t0 + go + hold + back;
     Rest(0.0);
   }
 
@@ -455,14 +486,14 @@ TakeScript MakeMarkerTake(const World& world, const Subject& subject, Session se
   return builder.Finish(1.0);
 }
 
-TakeScript MakeCascadeTake(const World& world, const Subject& subject, const std::string& name,
-                           int gestures, std::uint64_t seed, const MotionOptions& options) {
-  POINTING_CHECK(gestures >= 0, "gesture count must be >= 0");
-  ScriptBuilder builder(world, subject, seed, options);
+namespace {
+
+// The gestures of a cascade take; `episode(k)` runs before gesture k >= 1 and once after the
+// last one (k == gestures), with the arms at rest.
+void CascadeGestures(const World& world, const Subject& subject, int gestures,
+                     const MotionOptions& options, ScriptBuilder& builder,
+                     const std::function<void(int)>& episode) {
   Rng& rng = builder.rng();
-  TakeScript& script = builder.script();
-  script.name = name;
-  script.session = Session::kCascade;
   const Room& room = world.room;
   std::vector<const dataset::SceneObject*> objects;
   const dataset::SceneObject* screen = nullptr;
@@ -478,6 +509,7 @@ TakeScript MakeCascadeTake(const World& world, const Subject& subject, const std
   std::shuffle(first.begin(), first.end(), rng.engine());
   builder.Rest(rng.Uniform(1.0, 2.0));
   for (int k = 0; k < gestures; ++k) {
+    if (k > 0 && episode) episode(k);
     // Where the person stands for this gesture.
     Eigen::Vector2d place = builder.place();
     if (k > 0 && rng.Bernoulli(options.walk_probability)) {
@@ -551,8 +583,181 @@ TakeScript MakeCascadeTake(const World& world, const Subject& subject, const std
     builder.Idle(rng.Uniform(options.min_cascade_gap_s, options.max_cascade_gap_s), true);
     builder.AddGesture(g, task == dataset::Task::kVirtualMouse);
   }
+  if (gestures > 0 && episode) episode(gestures);
   builder.Idle(rng.Uniform(1.0, 2.0), false);
+}
+
+}  // namespace
+
+TakeScript MakeCascadeTake(const World& world, const Subject& subject, const std::string& name,
+                           int gestures, std::uint64_t seed, const MotionOptions& options) {
+  POINTING_CHECK(gestures >= 0, "gesture count must be >= 0");
+  ScriptBuilder builder(world, subject, seed, options);
+  TakeScript& script = builder.script();
+  script.name = name;
+  script.session = Session::kCascade;
+  CascadeGestures(world, subject, gestures, options, builder, {});
   return builder.Finish(0.5);
+}
+
+std::string_view ToString(Scenario scenario) {
+  switch (scenario) {
+    case Scenario::kNone:
+      return "none";
+    case Scenario::kCrossing:
+      return "crossing";
+    case Scenario::kLeaveView:
+      return "leave_view";
+    case Scenario::kTwoPeople:
+      return "two_people";
+    case Scenario::kNoPerson:
+      return "no_person";
+    case Scenario::kFaceCovered:
+      return "face_covered";
+    case Scenario::kDepthMissing:
+      return "depth_missing";
+  }
+  return "none";
+}
+
+Scenario ParseScenario(std::string_view name) {
+  for (Scenario s :
+       {Scenario::kNone, Scenario::kCrossing, Scenario::kLeaveView, Scenario::kTwoPeople,
+        Scenario::kNoPerson, Scenario::kFaceCovered, Scenario::kDepthMissing}) {
+    if (ToString(s) == name) return s;
+  }
+  throw std::invalid_argument("unknown scenario '" + std::string(name) +
+                              "' (expected none, crossing, leave_view, two_people, no_person, "
+                              "face_covered or depth_missing)");
+}
+
+namespace {
+
+constexpr std::uint64_t kFaultKey = 0x4641554c54ULL;      // "FAULT"
+constexpr std::uint64_t kBystanderKey = 0x4259535441ULL;  // "BYSTA"
+
+// Horizontal image fraction (0 left edge, 1 right edge) of a camera-frame point straight ahead
+// at depth z: both simulated cameras have f / width = 1.25.
+double ImageFractionU(double x_m, double z_m) { return 0.5 + 1.25 * x_m / z_m; }
+
+// A person who never points, idling and walking behind the pointing person (z 4.6-5.2 m, behind
+// the 2-4 m the pointing person uses) for `duration_s`.
+TakeScript MakeBystander(const World& world, double duration_s, std::uint64_t seed,
+                         const MotionOptions& options) {
+  Rng rng(seed);
+  Subject bystander = MakeSubjects(2, DeriveSeed(seed, {kBystanderKey}))[1];
+  bystander.id = "bystander";
+  bystander.home_xz = Eigen::Vector2d(rng.Uniform(-1.4, 1.4), rng.Uniform(4.6, 5.2));
+  ScriptBuilder builder(world, bystander, DeriveSeed(seed, {2}), options);
+  builder.script().name = "bystander";
+  while (builder.now() < duration_s) {
+    builder.Idle(rng.Uniform(2.0, 5.0), true);
+    if (rng.Bernoulli(0.5)) {
+      builder.WalkTo(Eigen::Vector2d(rng.Uniform(-1.4, 1.4), rng.Uniform(4.6, 5.2)),
+                     rng.Uniform(-25, 25));
+    }
+  }
+  return builder.Finish(0.0);
+}
+
+}  // namespace
+
+TakeScript MakeFaultTake(const World& world, const Subject& subject, const std::string& name,
+                         Scenario scenario, int gestures, std::uint64_t seed,
+                         const MotionOptions& options) {
+  POINTING_CHECK(gestures >= 0, "gesture count must be >= 0");
+  if (scenario == Scenario::kNone)
+    return MakeCascadeTake(world, subject, name, gestures, seed, options);
+  ScriptBuilder builder(world, subject, seed, options);
+  Rng rng(DeriveSeed(seed, {kFaultKey}));
+  TakeScript& script = builder.script();
+  script.name = name;
+  script.session = Session::kCascade;
+  script.scenario = scenario;
+  if (scenario == Scenario::kNoPerson) {
+    script.person_present = false;
+    builder.Rest(15.0);
+    script.faults.push_back({"no_person", 0.0, 15.0});
+    return builder.Finish(0.0);
+  }
+  const int dominant = subject.handedness == dataset::Hand::kLeft ? kLeft : kRight;
+  // Which of the person's arms is on the camera's +x side: facing the camera, the person's
+  // right is the camera's -x.
+  auto arm_towards = [](double side_x) { return side_x > 0 ? kLeft : kRight; };
+  auto episode = [&](int k) {
+    const double t0 = builder.now();
+    const Eigen::Vector2d place = builder.place();
+    const double side_x = place.x() >= 0 ? 1.0 : -1.0;
+    switch (scenario) {
+      case Scenario::kCrossing: {
+        const double go = rng.Uniform(0.5, 0.8), hold = rng.Uniform(0.8, 1.5),
+                     back = rng.Uniform(0.5, 0.8);
+        builder.ArmAction(kLeft, /*both=*/true, ArmMode::kCross, go, hold, back);
+        script.faults.push_back({"crossing", t0, builder.now()});
+        break;
+      }
+      case Scenario::kLeaveView:
+        if (k % 2 == 1) {
+          // Out of the side of the view (the view's half-width is 0.4 z) and back.
+          builder.WalkTo(Eigen::Vector2d(side_x * 2.0, rng.Uniform(2.3, 2.8)), 0.0);
+          builder.Idle(rng.Uniform(2.0, 3.0), false);
+          builder.WalkTo(Eigen::Vector2d(side_x * rng.Uniform(0.0, 0.6), rng.Uniform(2.5, 3.2)),
+                         rng.Uniform(-15, 15));
+          script.faults.push_back({"leave_view", t0, builder.now()});
+        } else {
+          // Near the edge of the view, the outer arm stretched out of it.
+          const double z = rng.Uniform(2.3, 2.8);
+          builder.WalkTo(Eigen::Vector2d(side_x * (0.4 * z - 0.3), z), 0.0);
+          const double t1 = builder.now();
+          builder.ArmAction(arm_towards(side_x), false, ArmMode::kReachOut, rng.Uniform(0.6, 0.9),
+                            rng.Uniform(1.5, 2.5), rng.Uniform(0.6, 0.9));
+          script.faults.push_back({"hand_out_of_view", t1, builder.now()});
+        }
+        break;
+      case Scenario::kFaceCovered: {
+        const double go = rng.Uniform(0.5, 0.8), hold = rng.Uniform(1.5, 3.0),
+                     back = rng.Uniform(0.5, 0.8);
+        builder.ArmAction(dominant, false, ArmMode::kCoverFace, go, hold, back);
+        script.faults.push_back({"face_covered", t0, builder.now()});
+        break;
+      }
+      case Scenario::kDepthMissing: {
+        BlankRegion blank;
+        blank.t0 = t0;
+        blank.t1 = t0 + rng.Uniform(1.5, 3.0);
+        if (k % 2 == 1) {
+          // A black region over the person's half of the image (lens covered), person included.
+          const double u = ImageFractionU(place.x(), place.y());
+          blank.u0 = std::clamp(u - 0.3, 0.0, 1.0);
+          blank.u1 = std::clamp(u + 0.3, 0.0, 1.0);
+          blank.grey = 0;
+        } else {
+          // A blank white wall behind the person: no texture to match around them.
+          blank.background_only = true;
+          blank.grey = 235;
+        }
+        script.blanks.push_back(blank);
+        builder.Idle(blank.t1 - t0, false);
+        script.faults.push_back(
+            {blank.background_only ? "depth_blank_background" : "depth_black", t0, blank.t1});
+        break;
+      }
+      case Scenario::kTwoPeople:
+      case Scenario::kNoPerson:
+      case Scenario::kNone:
+        break;
+    }
+    // Time to recover before the next gesture.
+    builder.Idle(rng.Uniform(1.0, 2.0), false);
+  };
+  CascadeGestures(world, subject, gestures, options, builder, episode);
+  TakeScript out = builder.Finish(0.5);
+  if (scenario == Scenario::kTwoPeople) {
+    out.bystanders.push_back(
+        MakeBystander(world, out.duration_s, DeriveSeed(seed, {kBystanderKey}), options));
+    out.faults.push_back({"two_people", 0.0, out.duration_s});
+  }
+  return out;
 }
 
 BodyPose EvaluatePose(const TakeScript& script, double t) {

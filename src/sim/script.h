@@ -55,7 +55,10 @@ struct GestureSpec {
   Eigen::Vector3d TargetAt(double time_s) const;
 };
 
-enum class ArmMode { kRest, kClasp, kChest, kScratch, kWave, kAim };
+/// kCross, kReachOut and kCoverFace are the fault scenarios' postures (MakeFaultTake): both hands
+/// across the chest (they pass each other), the arm stretched out sideways, the palm in front of
+/// the face.
+enum class ArmMode { kRest, kClasp, kChest, kScratch, kWave, kAim, kCross, kReachOut, kCoverFace };
 
 /// Over [t0, t1) the arm moves (minimum-jerk) from the pose of `from` to the pose of `to`;
 /// from == to holds a pose.
@@ -76,6 +79,36 @@ struct BodySegment {
 enum class Session { kMarkersLarge, kMarkersSmall, kMarkersTest, kCascade };
 std::string_view ToString(Session session);
 
+/// Runtime-fault takes (issue 9): a cascade take with fault episodes between its gestures.
+enum class Scenario {
+  kNone,          ///< plain cascade take
+  kCrossing,      ///< both hands cross in front of the body
+  kLeaveView,     ///< the whole person walks out of the view and back; a hand leaves the view
+  kTwoPeople,     ///< a second person (never pointing) walks and idles behind the first
+  kNoPerson,      ///< nobody in the room for the whole take
+  kFaceCovered,   ///< a palm held in front of the face
+  kDepthMissing,  ///< a region of both images textureless (black, or a blank background)
+};
+std::string_view ToString(Scenario scenario);
+/// "crossing", "leave_view", ... @throws std::invalid_argument listing the names otherwise.
+Scenario ParseScenario(std::string_view name);
+
+/// One fault episode of a take (faults.csv): its kind and its time span.
+struct FaultEpisode {
+  std::string kind;  ///< crossing, leave_view, hand_out_of_view, face_covered, depth_black, ...
+  double start_s = 0, end_s = 0;
+};
+
+/// Over [t0, t1) a rectangle of both images (fractions of width and height) has no texture.
+struct BlankRegion {
+  double t0 = 0, t1 = 0;
+  double u0 = 0, v0 = 0, u1 = 1, v1 = 1;  ///< image fractions, u0 < u1, v0 < v1
+  /// true: only the room behind the person is blanked (a white wall); false: everything
+  /// (a covered or saturated part of the lens), the person included.
+  bool background_only = false;
+  int grey = 0;  ///< the flat grey level, 0..255
+};
+
 struct TakeScript {
   std::string name;
   Session session = Session::kCascade;
@@ -87,6 +120,11 @@ struct TakeScript {
   dataset::Scene scene;          ///< objects the labels name (default scene + this take's markers)
   bool own_scene = false;        ///< write scene as the take's scene.yml
   std::array<double, 6> sway{};  ///< idle sway phases (rad)
+  Scenario scenario = Scenario::kNone;
+  bool person_present = true;          ///< false: nobody in the images, no tracks, no truth
+  std::vector<TakeScript> bystanders;  ///< other people, never pointing (not in tracks/truth)
+  std::vector<FaultEpisode> faults;    ///< faults.csv
+  std::vector<BlankRegion> blanks;     ///< textureless image regions (kDepthMissing)
 };
 
 /// A marker for the marker sessions: hemisphere direction and scale.
@@ -109,6 +147,14 @@ TakeScript MakeMarkerTake(const World& world, const Subject& subject, Session se
 /// between them. The first three gestures cover the three tasks (in random order).
 TakeScript MakeCascadeTake(const World& world, const Subject& subject, const std::string& name,
                            int gestures, std::uint64_t seed, const MotionOptions& options = {});
+
+/// A fault take: a cascade take of `gestures` gestures (same generator as MakeCascadeTake) with
+/// fault episodes of `scenario` before each gesture after the first (kNoPerson: an empty room
+/// for 15 s; kTwoPeople: a bystander for the whole take). Fault timings come from their own
+/// generator derived from `seed`.
+TakeScript MakeFaultTake(const World& world, const Subject& subject, const std::string& name,
+                         Scenario scenario, int gestures, std::uint64_t seed,
+                         const MotionOptions& options = {});
 
 /// The pose at time t.
 BodyPose EvaluatePose(const TakeScript& script, double time_s);

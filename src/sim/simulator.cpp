@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "dataset/io.h"
 #include "sim/random.h"
@@ -20,6 +21,18 @@ std::uint64_t TakeKey(const TakeScript& script) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the take name
   for (char c : script.name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
   return h;
+}
+
+// faults.csv: one row per fault episode of the take.
+void WriteFaults(const std::filesystem::path& path, const TakeScript& script) {
+  std::ostringstream csv;
+  csv << "kind,start_s,end_s\n";
+  char line[128];
+  for (const FaultEpisode& f : script.faults) {
+    std::snprintf(line, sizeof(line), "%s,%.4f,%.4f\n", f.kind.c_str(), f.start_s, f.end_s);
+    csv << line;
+  }
+  WriteFileAtomically(path, csv.str());
 }
 
 }  // namespace
@@ -96,7 +109,10 @@ std::vector<TakeScript> Simulator::Scripts() const {
       const std::uint64_t seed =
           DeriveSeed(options_.seed, {0x43415343ULL /*CASC*/, i, static_cast<std::uint64_t>(c)});
       scripts.push_back(
-          MakeCascadeTake(world_, s, name, options_.gestures_per_take, seed, options_.motion));
+          options_.scenario == Scenario::kNone
+              ? MakeCascadeTake(world_, s, name, options_.gestures_per_take, seed, options_.motion)
+              : MakeFaultTake(world_, s, name, options_.scenario, options_.gestures_per_take, seed,
+                              options_.motion));
     }
   }
   return scripts;
@@ -120,8 +136,11 @@ SimulatedTake Simulator::Simulate(const TakeScript& script) const {
   out.poses.reserve(frames);
   std::vector<dataset::LabelRow> labels;
   labels.reserve(frames);
+  out.bystander_poses.resize(script.bystanders.size());
   for (std::int64_t k = 0; k < frames; ++k) {
     const double t = static_cast<double>(k) / options_.fps;
+    for (std::size_t b = 0; b < script.bystanders.size(); ++b)
+      out.bystander_poses[b].push_back(EvaluatePose(script.bystanders[b], t));
     BodyPose pose = EvaluatePose(script, t);
     dataset::TrackRow truth;
     truth.frame = k;
@@ -153,6 +172,13 @@ SimulatedTake Simulator::Simulate(const TakeScript& script) const {
         row.left_shoulder = row.right_shoulder = row.left_elbow = row.right_elbow = std::nullopt;
       }
     }
+    if (!script.person_present) {  // nobody: nothing observed, no truth
+      dataset::TrackRow empty;
+      empty.frame = k;
+      empty.time_s = t;
+      truth = row = empty;
+    }
+    HideBlanked(script, t, &row);
     dataset::LabelRow label = EvaluateLabel(script, t);
     label.frame = k;
     take.tracks.push_back(row);
@@ -171,6 +197,8 @@ SimulatedTake Simulator::Simulate(const TakeScript& script) const {
   meta.extra["seed"] = std::to_string(options_.seed);
   meta.extra["resolution"] = options_.resolution;
   meta.extra["noise"] = options_.noise ? "tracker" : "none";
+  if (script.scenario != Scenario::kNone)
+    meta.extra["scenario"] = std::string(ToString(script.scenario));
   take.meta = meta;
   if (script.own_scene) take.scene = script.scene;
   take.has_shoulders = take.has_elbows = options_.joints;
@@ -188,6 +216,21 @@ void Simulator::WriteTake(const std::filesystem::path& root, const SimulatedTake
   dataset::TrackWriteOptions all;
   all.shoulders = all.elbows = true;
   dataset::WriteTracks(take.dir / "tracks_gt.csv", simulated.truth, all);
+  if (!simulated.script.faults.empty()) WriteFaults(take.dir / "faults.csv", simulated.script);
+}
+
+void Simulator::HideBlanked(const TakeScript& script, double time_s, dataset::TrackRow* row) const {
+  for (const BlankRegion& b : script.blanks) {
+    if (b.background_only || time_s < b.t0 || time_s >= b.t1) continue;
+    for (dataset::OptionalPoint* part :
+         {&row->head, &row->left_hand, &row->right_hand, &row->left_shoulder, &row->right_shoulder,
+          &row->left_elbow, &row->right_elbow}) {
+      if (!part->has_value() || (**part).z() <= 0) continue;
+      const Eigen::Vector2d uv = camera_.Project(**part);
+      const double fu = uv.x() / camera_.width_px, fv = uv.y() / camera_.height_px;
+      if (fu >= b.u0 && fu < b.u1 && fv >= b.v0 && fv < b.v1) part->reset();
+    }
+  }
 }
 
 SimulationSummary Simulator::Write(const std::filesystem::path& root) const {

@@ -26,6 +26,8 @@ struct SimulatorOptions {
   int cascade_takes = 2;       ///< stage-2 takes per subject
   int gestures_per_take = 10;  ///< gestures per stage-2 take (12 x 2 x 10 = the paper's 240)
   std::string take_prefix = "cascade_";  ///< stage-2 take folders: <prefix>01, <prefix>02, ...
+  /// Runtime-fault takes (issue 9): every stage-2 take becomes a MakeFaultTake of this scenario.
+  Scenario scenario = Scenario::kNone;
   bool joints = false;  ///< tracks.csv also gets noisy shoulders and elbows (skeleton tracker)
   bool noise = true;    ///< false: tracks.csv is the truth
   bool render = false;  ///< write images, masks, frames.csv, calibration.yml
@@ -59,9 +61,10 @@ struct SimulationSummary {
 /// One simulated take in memory.
 struct SimulatedTake {
   TakeScript script;
-  dataset::Take take;                    ///< tracks = tracker output; labels; meta
-  std::vector<dataset::TrackRow> truth;  ///< tracks_gt.csv (all columns)
-  std::vector<BodyPose> poses;           ///< per frame, for the renderer
+  dataset::Take take;                                  ///< tracks = tracker output; labels; meta
+  std::vector<dataset::TrackRow> truth;                ///< tracks_gt.csv (all columns)
+  std::vector<BodyPose> poses;                         ///< per frame, for the renderer
+  std::vector<std::vector<BodyPose>> bystander_poses;  ///< [bystander][frame]
 };
 
 class Simulator {
@@ -79,13 +82,16 @@ class Simulator {
   /// Writes the whole dataset to `root` (created if needed).
   /// @throws pointing::FileError if it cannot be written.
   SimulationSummary Write(const std::filesystem::path& root) const;
-  /// Writes one simulated take into root/<subject>/<take>/ (rendered if options say so).
+  /// Writes one simulated take into root/<subject>/<take>/ (rendered if options say so), with
+  /// faults.csv (kind,start_s,end_s) when the script has fault episodes.
   void WriteTake(const std::filesystem::path& root, const SimulatedTake& take) const;
 
  private:
   /// Images, masks, frames.csv and calibration.yml of a take (sim/renderer.h).
   void RenderTake(const std::filesystem::path& dir, const SimulatedTake& simulated,
                   dataset::Take* take) const;
+  /// Parts inside a full blank region (kDepthMissing) are not observed in tracks.csv.
+  void HideBlanked(const TakeScript& script, double time_s, dataset::TrackRow* row) const;
 
   SimulatorOptions options_;
   World world_;

@@ -2,6 +2,7 @@
 //
 //   pointing-sim --subjects 12 --seed 1 --out DATASET [--fps 10] [--render]
 //                [--resolution 320x240|640x480] [--takes N] [--joints] [--check]
+//                [--scenario crossing|leave_view|two_people|no_person|face_covered|depth_missing]
 //   pointing-sim --check-only DATASET
 //
 // stdout: one JSON object {"summary": {...}, "check": {...}, "check_truth": {...}}.
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   try {
     SimulatorOptions options;
-    std::string out, check_only;
+    std::string out, check_only, scenario = "none";
     bool check = false, no_markers = false, no_noise = false, verbose = false;
     long long seed = 1;
     po::options_description desc("pointing-sim options");
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
                                      po::value(&options.take_prefix)->default_value("cascade_"),
                                      "stage-2 take folder prefix (<prefix>01, ...)")(
         "no-markers", po::bool_switch(&no_markers), "skip the stage-1 marker sessions")(
+        "scenario", po::value(&scenario)->default_value("none"),
+        "runtime-fault takes: crossing, leave_view, two_people, no_person, face_covered, "
+        "depth_missing (stage-2 takes get fault episodes; take prefix <scenario>_)")(
         "joints", po::bool_switch(&options.joints),
         "tracks.csv also gets noisy shoulders/elbows (skeleton tracker)")(
         "no-noise", po::bool_switch(&no_noise), "tracks.csv = truth (no tracker noise)")(
@@ -82,6 +86,9 @@ int main(int argc, char** argv) {
     if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
     options.seed = static_cast<std::uint64_t>(seed);
     options.markers = !no_markers;
+    options.scenario = pointing::sim::ParseScenario(scenario);
+    if (options.scenario != pointing::sim::Scenario::kNone && vm["take-prefix"].defaulted())
+      options.take_prefix = scenario + "_";
     options.noise = !no_noise;
     const pointing::sim::Simulator simulator(options);
     const pointing::sim::SimulationSummary summary = simulator.Write(out);
