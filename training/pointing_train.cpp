@@ -36,7 +36,8 @@ std::vector<std::string> SplitList(const std::string& s) {
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("pointing-train");
   spdlog::set_default_logger(logger);
-  std::string data_dir, out_dir, subjects, exclude;
+  std::string data_dir, out_dir, subjects, exclude, input;
+  pointing::training::TrainOptions options;
   po::options_description desc("pointing-train: train the cascade HMMs from a dataset");
   desc.add_options()("help,h", "show this help")(
       "data", po::value<std::string>(&data_dir)->required(), "dataset folder (scene.yml + takes)")(
@@ -44,7 +45,18 @@ int main(int argc, char** argv) {
       "subjects", po::value<std::string>(&subjects)->default_value(""),
       "comma-separated subjects to use (default: all)")(
       "exclude-subjects", po::value<std::string>(&exclude)->default_value(""),
-      "comma-separated subjects to leave out")("no-progress", "do not draw the progress bar");
+      "comma-separated subjects to leave out")(
+      "window-s",
+      po::value<double>(&options.spotting.window_s)->default_value(options.spotting.window_s),
+      "stage-2 window length, seconds")(
+      "stage2-input",
+      po::value<std::string>(&input)->default_value(
+          options.spotting.input == pointing::hmm::SpottingInput::kPosterior ? "posterior"
+                                                                             : "state_mean"),
+      "stage-1 output stage 2 is trained on: state_mean (eq. 3, the paper) or posterior")(
+      "all-windows",
+      "train stage 2 on every window labelled by its last frame, not only whole segments")(
+      "no-progress", "do not draw the progress bar");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -53,7 +65,15 @@ int main(int argc, char** argv) {
       return 0;
     }
     po::notify(vm);
-    pointing::training::TrainOptions options;
+    if (input == "posterior") {
+      options.spotting.input = pointing::hmm::SpottingInput::kPosterior;
+    } else if (input == "state_mean") {
+      options.spotting.input = pointing::hmm::SpottingInput::kStateMean;
+    } else {
+      throw po::error("--stage2-input must be state_mean or posterior, not '" + input + "'");
+    }
+    if (vm.count("all-windows")) options.whole_windows_only = false;
+    options.spotting.Validate();
     options.subjects = SplitList(subjects);
     options.exclude_subjects = SplitList(exclude);
 

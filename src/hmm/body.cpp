@@ -116,9 +116,13 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame) {
       hand_ = Hand::kLeft;
     if (hand_ == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
       hand_ = Hand::kRight;
-  } else if (left_h && !right_h) {
+  } else if (left_h && !right_h &&
+             AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up) >=
+                 options_.single_hand_switch_deg) {
     hand_ = Hand::kLeft;
-  } else if (right_h && !left_h) {
+  } else if (right_h && !left_h &&
+             AngleFromDownDeg(*right_h - shoulder_of(Hand::kRight), up) >=
+                 options_.single_hand_switch_deg) {
     hand_ = Hand::kRight;
   }
   est.pointing_hand = hand_;

@@ -51,6 +51,10 @@ struct BodyOptions {
   /// The other hand takes over when it is raised this much more than the current one, degrees
   /// (angle of shoulder->hand from straight down).
   double hand_switch_margin_deg = 20.0;
+  /// With only one hand observed, switch to it only when it is raised at least this far from
+  /// straight down, degrees: the pointing hand is often the one out of view (pointing sideways
+  /// past the image border), and a resting hand must not take over then.
+  double single_hand_switch_deg = 45.0;
 };
 
 struct BodyEstimate {
