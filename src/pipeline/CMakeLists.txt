@@ -24,3 +24,11 @@ if(TARGET pointing_track AND TARGET pointing_hmm)
     pointing::capture pointing::dataset pointing::common Boost::program_options spdlog::spdlog
     ${OpenCV_LIBS})
 endif()
+
+# The chain per stage on one core (issue 8); renders its take in memory with src/sim.
+if(TARGET pointing_track AND TARGET pointing_hmm AND EXISTS ${PROJECT_SOURCE_DIR}/src/sim/CMakeLists.txt)
+  add_executable(pointing-bench tools/pointing-bench.cpp)
+  target_link_libraries(pointing-bench PRIVATE pointing::pipeline pointing::track pointing::detect
+    pointing::capture pointing::sim pointing::hmm pointing::dataset pointing::common
+    Boost::program_options spdlog::spdlog nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+endif()

@@ -54,7 +54,7 @@ CascadePhaseProvider::CascadePhaseProvider(const std::filesystem::path& models_d
 
 CascadePhaseProvider::~CascadePhaseProvider() = default;
 
-PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
+hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row) {
   hmm::BodyFrame frame;
   frame.time_s = row.time_s;
   frame.head_camera = row.head;
@@ -64,7 +64,11 @@ PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
   frame.right_shoulder_camera = row.right_shoulder;
   frame.left_elbow_camera = row.left_elbow;
   frame.right_elbow_camera = row.right_elbow;
-  const hmm::CascadeOutput out = cascade_->Process(frame);
+  return frame;
+}
+
+PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
+  const hmm::CascadeOutput out = cascade_->Process(ToBodyFrame(row));
 
   PhaseEstimate e;
   e.phase = ToDataset(out.phase);

@@ -19,6 +19,9 @@ namespace pointing::pipeline {
 /// Without it the cascade assumes a level camera and a 1.70 m person.
 hmm::CascadeOptions CascadeOptionsFor(const dataset::Scene& scene, hmm::CascadeOptions base = {});
 
+/// The cascade's view of a tracks.csv row (the same as training::ToBodyFrame).
+hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row);
+
 class CascadePhaseProvider final : public PhaseProvider {
  public:
   /// Loads `models_dir`/hemisphere.yml and spotting.yml (hmm/model_io.h); `options` as given
