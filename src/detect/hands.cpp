@@ -24,7 +24,8 @@ cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCame
 std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& skin,
                                           const PersonRegion& person,
                                           const std::vector<cv::Rect>& exclude,
-                                          const StereoCamera& camera, DepthProvider* depth) {
+                                          const StereoCamera& camera, DepthProvider* depth,
+                                          const std::vector<cv::Rect>& exclude_ellipses) {
   std::vector<HandBlob> blobs;
   const double depth_hint_m = person.depth_m;
   mask_rect_ = skin.Classify(bgr, SearchRegion(person, camera), &scores_);
@@ -72,6 +73,32 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
   if (k > 1) {
     cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  }
+  // Excluded ellipses (the tracked face): skin blobs lying wholly inside the ellipse's box
+  // enlarged by owned_blob_scale are the face's own and go whole; a blob reaching out of it has
+  // a hand attached (raised beside the face), and only the ellipse is cut from it.
+  if (!exclude_ellipses.empty()) {
+    const int count =
+        cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
+    for (const auto& e : exclude_ellipses) {
+      if (e.empty() || (e & mask_rect_).empty()) continue;
+      const cv::Point2f centre(static_cast<float>(e.x - mask_rect_.x + 0.5 * e.width),
+                               static_cast<float>(e.y - mask_rect_.y + 0.5 * e.height));
+      const double k = options_.owned_blob_scale;
+      const cv::Rect owned(static_cast<int>(centre.x - 0.5 * k * e.width),
+                           static_cast<int>(centre.y - 0.5 * k * e.height),
+                           static_cast<int>(k * e.width) + 1, static_cast<int>(k * e.height) + 1);
+      for (int i = 1; i < count; ++i) {
+        const cv::Rect blob(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
+                            stats_.at<int>(i, cv::CC_STAT_WIDTH),
+                            stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+        const cv::Rect local = (e - mask_rect_.tl());
+        if ((blob & local).empty() || (blob & owned) != blob) continue;
+        mask_(blob).setTo(0, labels_(blob) == i);
+      }
+      cv::ellipse(mask_, cv::RotatedRect(centre, cv::Size2f(e.size()), 0.f), cv::Scalar(0),
+                  cv::FILLED);
+    }
   }
   const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
   const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);

@@ -32,6 +32,10 @@ struct HandDetectorOptions {
   /// The face box enlarged by this factor is not searched (the face is not a hand; the
   /// cascade's box covers the inner face only, the head is ~1.7 times wider).
   double face_exclusion_scale = 1.8;
+  /// A skin blob under an excluded ellipse's centre (the tracked face) that fits in the ellipse's
+  /// box enlarged by this factor is the face's own and is dropped whole; a larger one is cut by
+  /// the ellipse only (a hand raised beside the face keeps its pixels).
+  double owned_blob_scale = 1.5;
   /// Median filter of the binary skin mask before the opening, pixels at 640x480 (odd; 0 = off):
   /// removes the speckle that sensor noise gives skin-coloured walls and floors.
   int median_px = 0;
@@ -74,11 +78,12 @@ class HandDetector {
                        const cv::Rect& face_box, const StereoCamera& camera, DepthProvider* depth);
 
   /// All skin blobs in the search region of `person` (its box widened, restricted to its dilated
-  /// mask when it has one), except inside `exclude`, largest first, each placed in 3D using depths
-  /// near the person's.
+  /// mask when it has one), except inside the rectangles `exclude` and the ellipses inscribed in
+  /// `exclude_ellipses`, largest first, each placed in 3D using depths near the person's.
   std::vector<HandBlob> Blobs(const cv::Mat& bgr, const SkinModel& skin, const PersonRegion& person,
                               const std::vector<cv::Rect>& exclude, const StereoCamera& camera,
-                              DepthProvider* depth);
+                              DepthProvider* depth,
+                              const std::vector<cv::Rect>& exclude_ellipses = {});
 
   /// The region searched by Detect for a person (the widened box), full-resolution pixels.
   cv::Rect SearchRegion(const PersonRegion& person, const StereoCamera& camera) const;

@@ -19,9 +19,11 @@ struct PersonSegmenterOptions {
   /// join_base_m + join_per_m2 * z^2 (stereo depth noise grows with z^2), metres.
   double join_base_m = 0.06;
   double join_per_m2 = 0.012;
-  /// Depths considered, metres: the paper's users stand ~3 m away (2-4 m).
+  /// Depths considered, metres: the paper's users stand ~3 m away (2-4 m). Beyond 4.5 m a face
+  /// (0.14 m) is under 25 px at 640x480 (f = 800 px), too small for the 24 px cascade, and
+  /// furniture at the far wall would be taken for a person.
   double min_depth_m = 0.7;
-  double max_depth_m = 5.5;
+  double max_depth_m = 4.5;
   /// The floor is removed before labelling (it would join the feet to the whole room): points
   /// less than floor_margin_m above the plane are dropped. Defaults: camera 1.3 m above a level
   /// floor, as in the paper and dataset::Scene. Disable with remove_floor = false.

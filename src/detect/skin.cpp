@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "common/check.h"
 
@@ -12,6 +13,22 @@ double Bhattacharyya(const ChromaHistogram& a, const ChromaHistogram& b) {
   double sum = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) sum += std::sqrt(static_cast<double>(a[i]) * b[i]);
   return std::min(1.0, sum);
+}
+
+double GenericSkinShare(const cv::Mat& bgr, const cv::Rect& roi) {
+  POINTING_CHECK(bgr.type() == CV_8UC3, "GenericSkinShare needs a CV_8UC3 BGR image");
+  const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (r.empty()) return 0.0;
+  cv::Mat ycrcb;
+  cv::cvtColor(bgr(r), ycrcb, cv::COLOR_BGR2YCrCb);
+  int n = 0;
+  for (int row = 0; row < ycrcb.rows; ++row) {
+    const auto* p = ycrcb.ptr<cv::Vec3b>(row);
+    for (int c = 0; c < ycrcb.cols; ++c) {
+      n += p[c][1] >= 133 && p[c][1] <= 173 && p[c][2] >= 77 && p[c][2] <= 127;
+    }
+  }
+  return static_cast<double>(n) / r.area();
 }
 
 SkinModel::SkinModel(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance,

@@ -43,6 +43,11 @@ using ChromaHistogram = std::array<float, 64>;
 /// Bhattacharyya coefficient of two normalised histograms, in [0, 1].
 double Bhattacharyya(const ChromaHistogram& a, const ChromaHistogram& b);
 
+/// Share of the pixels of `roi` (clipped to the BGR image) inside the generic skin-colour box
+/// of Chai and Ngan (IEEE TCSVT 9(4), 1999): Cr in [133, 173] and Cb in [77, 127]. Used only to
+/// check a face guessed without the cascade; the tracker's skin model comes from the face.
+double GenericSkinShare(const cv::Mat& bgr, const cv::Rect& roi);
+
 class SkinModel {
  public:
   /// Fits the model to the face box of a BGR image. std::nullopt when the box holds too few

@@ -36,6 +36,12 @@ struct Part {
   bool has_previous = false;
   double previous_fill = 0.0;
   detect::ChromaHistogram previous_histogram{};
+  // Continuity memory: the last estimate that passed the similarity check, its velocity (metres
+  // per frame) and the frames since then.
+  bool has_memory = false;
+  Eigen::Vector3d good_estimate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d good_velocity = Eigen::Vector3d::Zero();
+  int frames_since_good = 0;
 };
 
 /// The hand detector uses the person segmenter's floor plane.
@@ -117,6 +123,7 @@ struct BodyTracker::Impl {
   int frames_since_hand_detection = 0;
   std::optional<double> last_time_s;
   cv::Mat gray;
+  std::vector<cv::Rect> exclude;  ///< hand detection's excluded windows (reused)
 };
 
 BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOptions& options)
@@ -141,12 +148,23 @@ void BodyTracker::Reset() {
     p.tracked = false;
     p.failing = 0;
     p.has_previous = false;
+    p.has_memory = false;
   }
   impl_->have_person = false;
   impl_->skin.reset();
 }
 
 namespace {
+
+/// Shoulder joint centres (left, right) placed from the face (paper: "using the face").
+std::pair<Eigen::Vector3d, Eigen::Vector3d> Shoulders(const Eigen::Vector3d& face,
+                                                      const ShoulderOptions& o, double half_width_m,
+                                                      bool faces_camera) {
+  const double side = faces_camera ? 1.0 : -1.0;
+  const Eigen::Vector3d centre = face + Eigen::Vector3d(0.0, o.drop_m, o.depth_offset_m);
+  return {centre + Eigen::Vector3d(side * half_width_m, 0.0, 0.0),
+          centre - Eigen::Vector3d(side * half_width_m, 0.0, 0.0)};
+}
 
 /// Window of a part at p_camera, pixels.
 cv::Rect WindowOf(const detect::StereoCamera& camera, const Eigen::Vector3d& p, double radius_m) {
@@ -261,12 +279,25 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   state.frame = input.frame;
   state.time_s = input.time_s;
   ++summary_.frames;
-  for (auto& p : m.parts) p.detected_now = false;
+  for (auto& p : m.parts) {
+    p.detected_now = false;
+    ++p.frames_since_good;
+  }
 
   const auto& lo = options_.likelihood;
   const auto init_part = [&](int index, const Eigen::Vector3d& p, bool depth_measured) {
     Part& part = m.parts[index];
-    part.filter.Initialize(p, 0.015, depth_measured ? 0.03 : 0.15);
+    // Motion prior of a re-detected hand: from its track when it was lost a moment ago, else the
+    // face's (a walking person carries the hands along).
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    if (index != kHead) {
+      if (part.has_memory && part.frames_since_good >= 1 && part.frames_since_good <= 3) {
+        velocity = (p - part.good_estimate) / part.frames_since_good;
+      } else if (m.parts[kHead].tracked) {
+        velocity = m.parts[kHead].filter.velocity();
+      }
+    }
+    part.filter.Initialize(p, 0.015, depth_measured ? 0.03 : 0.15, velocity);
     part.estimate = p;
     part.predicted = p;
     part.tracked = true;
@@ -278,60 +309,136 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     part.previous_fill = Fill(part, w, m.skin->threshold());
     part.previous_histogram = m.skin->Histogram(input.left, w);
     part.has_previous = true;
+    part.has_memory = true;
+    part.good_estimate = p;
+    part.good_velocity.setZero();
+    part.frames_since_good = 0;
   };
 
   // Hand (re)detection for the hands that are not tracked, inside the person region moved with
-  // the face, away from the face and the tracked hand.
+  // the face, away from the face's own skin and the tracked hand; a lost hand takes the blob that
+  // continues its track (paper 3.1 restricted to the lost part).
   const auto detect_hands = [&]() {
     if (!m.skin || !m.parts[kHead].tracked || !m.have_person) return;
-    const Eigen::Vector2d face_px = camera_.Project(m.parts[kHead].estimate);
+    const auto& ro = options_.redetection;
+    const Eigen::Vector3d& face = m.parts[kHead].estimate;
+    const Eigen::Vector2d face_px = camera_.Project(face);
     const Eigen::Vector2d shift = face_px - m.face_px_at_detection;
     detect::PersonRegion person;
     person.box = m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
     person.mask = m.person_mask;
-    person.depth_m = m.parts[kHead].estimate.z();
-    std::vector<cv::Rect> exclude;
-    {
-      // The head (half-width ~0.08 m) around the tracked face; a raised hand beside it stays in.
-      exclude.push_back(
-          WindowOf(camera_, m.parts[kHead].estimate, options_.face_exclusion_radius_m));
-    }
+    person.depth_m = face.z();
+    m.exclude.clear();
     for (int i : {kLeft, kRight}) {
       if (m.parts[i].tracked)
-        exclude.push_back(WindowOf(camera_, m.parts[i].estimate, 2.5 * m.parts[i].radius_m));
+        m.exclude.push_back(WindowOf(camera_, m.parts[i].estimate, 2.5 * m.parts[i].radius_m));
     }
+    // The head's skin: an ellipse around the face reaching down over the chin and the neck.
+    const Eigen::Vector2d head_px = camera_.Project(face + Eigen::Vector3d(0, ro.face_drop_m, 0));
+    const double hw = camera_.Pixels(ro.face_half_width_m, face.z());
+    const double hh = camera_.Pixels(ro.face_half_height_m, face.z());
+    const cv::Rect head(static_cast<int>(std::lround(head_px.x() - hw)),
+                        static_cast<int>(std::lround(head_px.y() - hh)),
+                        static_cast<int>(std::lround(2 * hw)),
+                        static_cast<int>(std::lround(2 * hh)));
     std::vector<detect::HandBlob> blobs =
-        m.hands.Blobs(input.left, *m.skin, person, exclude, camera_, &m.depth);
+        m.hands.Blobs(input.left, *m.skin, person, m.exclude, camera_, &m.depth, {head});
     ++summary_.hand_detections;
     state.hand_detection_ran = true;
     m.frames_since_hand_detection = 0;
-    const bool left_lost = !m.parts[kLeft].tracked, right_lost = !m.parts[kRight].tracked;
-    // Blobs too close to a tracked hand are that hand.
+    const bool faces_camera = options_.hands.person_faces_camera;
+    const auto [left_shoulder, right_shoulder] =
+        Shoulders(face, options_.shoulders, m.shoulder_half_width_m, faces_camera);
+    const Eigen::Vector3d shoulder[3] = {face, left_shoulder, right_shoulder};
+    // Gates: not a tracked hand, not behind the body, within an arm's reach of a shoulder.
     std::erase_if(blobs, [&](const detect::HandBlob& b) {
       for (int i : {kLeft, kRight}) {
         if (m.parts[i].tracked && (b.p_camera - m.parts[i].estimate).norm() < 0.15) return true;
       }
-      return false;
+      if (b.depth_measured && b.p_camera.z() > face.z() + ro.max_behind_face_m) return true;
+      return (b.p_camera - left_shoulder).norm() > ro.max_reach_m &&
+             (b.p_camera - right_shoulder).norm() > ro.max_reach_m;
     });
     if (blobs.empty()) return;
-    const bool faces_camera = options_.hands.person_faces_camera;
-    if (left_lost && right_lost) {
+    const bool left_lost = !m.parts[kLeft].tracked, right_lost = !m.parts[kRight].tracked;
+    const auto remembers = [&](int i) {
+      const Part& p = m.parts[i];
+      return p.has_memory && p.frames_since_good <= ro.memory_frames;
+    };
+    // Score of blob b for hand i: area x continuity; 0 outside the hand's own reach.
+    const auto score = [&](int i, const detect::HandBlob& b) {
+      if ((b.p_camera - shoulder[i]).norm() > ro.max_reach_m) return 0.0;
+      double s = b.area_px;
+      if (remembers(i)) {
+        const Part& p = m.parts[i];
+        const int k = p.frames_since_good;
+        const Eigen::Vector3d expected = p.good_estimate + std::min(k, 2) * p.good_velocity;
+        const double sigma = ro.continuity_sigma_m + k * ro.continuity_growth_m;
+        s *= std::exp(-(b.p_camera - expected).squaredNorm() / (2.0 * sigma * sigma));
+      } else {
+        // No memory: the paper's side rule as a prior, so that a blob near the other hand's
+        // memory goes to that hand.
+        const bool image_right = b.centre_px.x > face_px.x();
+        s *= (image_right == (faces_camera == (i == kLeft))) ? ro.own_side_prior
+                                                             : ro.other_side_prior;
+      }
+      return s;
+    };
+    // A blob whose centre scores below min_confidence (little skin there, or depth off) is no
+    // hand: the part stays lost and keeps its memory.
+    const auto take = [&](int i, const detect::HandBlob& b) {
+      Part& part = m.parts[i];
+      part.predicted = b.p_camera;
+      part.filter.Initialize(b.p_camera, 0.0, 0.0);
+      Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
+      if (Likelihood(camera_, lo, part, b.p_camera) < options_.similarity.min_confidence) {
+        ++summary_.rejected_detections;
+        return false;
+      }
+      init_part(i, b.p_camera, b.depth_measured);
+      return true;
+    };
+    if (left_lost && right_lost && !remembers(kLeft) && !remembers(kRight)) {
+      // Paper: the two largest blobs, left or right relative to the face.
       if (blobs.size() >= 2) {
         const bool first_right = blobs[0].centre_px.x > blobs[1].centre_px.x;
         const auto& image_right = first_right ? blobs[0] : blobs[1];
         const auto& image_left = first_right ? blobs[1] : blobs[0];
-        init_part(kLeft, (faces_camera ? image_right : image_left).p_camera,
-                  (faces_camera ? image_right : image_left).depth_measured);
-        init_part(kRight, (faces_camera ? image_left : image_right).p_camera,
-                  (faces_camera ? image_left : image_right).depth_measured);
+        take(kLeft, faces_camera ? image_right : image_left);
+        take(kRight, faces_camera ? image_left : image_right);
       } else {
         const bool image_right = blobs[0].centre_px.x > face_px.x();
-        init_part(image_right == faces_camera ? kLeft : kRight, blobs[0].p_camera,
-                  blobs[0].depth_measured);
+        take(image_right == faces_camera ? kLeft : kRight, blobs[0]);
       }
-    } else {
-      // One hand lost: the largest blob not claimed by the other hand.
-      init_part(left_lost ? kLeft : kRight, blobs[0].p_camera, blobs[0].depth_measured);
+      return;
+    }
+    // Greedy by score: the best (hand, blob) pair first, then the other lost hand.
+    std::array<bool, 3> wants{false, left_lost, right_lost};
+    std::vector<char> used(blobs.size(), 0);
+    for (int round = 0; round < 4; ++round) {
+      double best = 0.0;
+      int best_hand = -1, best_blob = -1;
+      for (int i : {kLeft, kRight}) {
+        if (!wants[i]) continue;
+        for (std::size_t b = 0; b < blobs.size(); ++b) {
+          if (used[b]) continue;
+          const double s = score(i, blobs[b]);
+          if (s > best) best = s, best_hand = i, best_blob = static_cast<int>(b);
+        }
+      }
+      if (best_hand < 0) break;
+      spdlog::debug("frame {}: hand {} takes blob ({:.2f} {:.2f} {:.2f}) area {} score {:.3g}",
+                    input.frame, best_hand, blobs[best_blob].p_camera.x(),
+                    blobs[best_blob].p_camera.y(), blobs[best_blob].p_camera.z(),
+                    blobs[best_blob].area_px, best);
+      // A hand with memory takes only a blob that continues its track somewhat.
+      if (remembers(best_hand) && best < 1e-3 * blobs[best_blob].area_px) {
+        wants[best_hand] = false;
+        continue;
+      }
+      used[best_blob] = 1;
+      // A rejected blob is used up; the hand may still take another one next round.
+      if (take(best_hand, blobs[best_blob])) wants[best_hand] = false;
     }
   };
 
@@ -346,20 +453,43 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         detect::SegmentPersons(coarse, coarse_camera, camera_, options_.person);
     state.person_candidates = static_cast<int>(people.size());
     if (people.empty()) return;
+    // A face lost a moment ago is looked for near where it was: other candidates (furniture at
+    // the far wall, another person) are not the tracked person.
+    const auto& ro = options_.redetection;
+    const Part& head = m.parts[kHead];
+    const bool remembers = head.has_memory && head.frames_since_good <= ro.person_memory_frames;
+    const double reach = ro.person_gate_m + ro.person_gate_growth_m * head.frames_since_good;
+    std::vector<const detect::PersonRegion*> candidates;
+    for (const auto& person : people) {
+      if (remembers) {
+        const Eigen::Vector3d& f = head.good_estimate;
+        const double u = camera_.Project(f).x();
+        const double dx_px = std::max({0.0, person.box.x - u, u - person.box.br().x});
+        const double dx_m = dx_px * person.depth_m / camera_.focal_px;
+        if (std::hypot(dx_m, person.depth_m - f.z()) > reach) continue;
+      }
+      candidates.push_back(&person);
+      if (candidates.size() == 3) break;
+    }
     cv::cvtColor(input.left, m.gray, cv::COLOR_BGR2GRAY);
     std::optional<detect::FaceDetection> chosen_face;
     const detect::PersonRegion* chosen = nullptr;
-    for (std::size_t i = 0; i < people.size() && i < 3; ++i) {
-      const auto face = m.face.Detect(m.gray, people[i], camera_);
+    for (const detect::PersonRegion* person : candidates) {
+      auto face = m.face.Detect(m.gray, *person, camera_);
       if (!face) continue;
+      // Algorithm 1's N = 0 rule guesses the face; a guess without skin colour is no face.
+      if (face->source == detect::FaceSource::kUpperMostPart &&
+          detect::GenericSkinShare(input.left, face->box) < ro.fallback_min_skin_share) {
+        continue;
+      }
       if (face->source == detect::FaceSource::kViolaJones) {
         chosen_face = face;
-        chosen = &people[i];
+        chosen = person;
         break;
       }
       if (!chosen_face) {
         chosen_face = face;
-        chosen = &people[i];
+        chosen = person;
       }
     }
     if (!chosen_face) return;
@@ -484,6 +614,12 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         continue;
       }
       part.filter.Resample(part.estimate);
+      if (!failing) {
+        part.has_memory = true;
+        part.good_estimate = part.estimate;
+        part.good_velocity = part.filter.velocity();
+        part.frames_since_good = 0;
+      }
     }
     // Merged trackers: a hand whose estimate lies inside the face's sphere follows the face
     // (repulsion cannot separate coinciding trackers); it is given up and re-detected.
@@ -522,12 +658,11 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   fill_state(kLeft, &state.left_hand);
   fill_state(kRight, &state.right_hand);
   if (state.head.observed()) {
-    const auto& so = options_.shoulders;
-    const double side = options_.hands.person_faces_camera ? 1.0 : -1.0;
-    const Eigen::Vector3d centre =
-        state.head.p_camera + Eigen::Vector3d(0.0, so.drop_m, so.depth_offset_m);
-    state.left_shoulder = centre + Eigen::Vector3d(side * m.shoulder_half_width_m, 0.0, 0.0);
-    state.right_shoulder = centre - Eigen::Vector3d(side * m.shoulder_half_width_m, 0.0, 0.0);
+    const auto [left_shoulder, right_shoulder] =
+        Shoulders(state.head.p_camera, options_.shoulders, m.shoulder_half_width_m,
+                  options_.hands.person_faces_camera);
+    state.left_shoulder = left_shoulder;
+    state.right_shoulder = right_shoulder;
     const Eigen::Vector2d shift = camera_.Project(state.head.p_camera) - m.face_px_at_detection;
     state.person_box =
         m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));

@@ -44,9 +44,10 @@ struct LikelihoodOptions {
   double missing_depth_factor = 0.2;
   /// Depths measured around the particles: from the nearest particle minus near to the farthest
   /// plus far, metres. The far margin lets a skin-coloured background show its own depth (and
-  /// fail the consistency test) instead of a forced match in the particles' range.
+  /// fail the consistency test) instead of a forced match in the particles' range: a wooden
+  /// floor behind a hanging hand at 3 m is seen 1.5-3 m further away.
   double depth_search_near_m = 0.5;
-  double depth_search_far_m = 1.5;
+  double depth_search_far_m = 3.0;
   /// Floor added to every likelihood so that a filter never degenerates to all-zero weights.
   double floor = 1e-4;
 };
@@ -81,6 +82,48 @@ struct ShoulderOptions {
   double depth_offset_m = 0.08;
 };
 
+/// Re-detection of a lost hand (paper 3.1 restricted to the lost part, inside the person region):
+/// which skin blobs may be a hand, and which of them a lost hand takes.
+struct HandRedetectionOptions {
+  /// The head's own skin is not searched: an ellipse of these half-axes centred face_drop_m below
+  /// the tracked face (the face with its sides, the chin and the neck), metres. A hand raised
+  /// beside the face lies outside it and is kept, even when its blob touches the face's.
+  double face_half_width_m = 0.09;
+  double face_half_height_m = 0.16;
+  double face_drop_m = 0.04;
+  /// A hand lies within this distance of its estimated shoulder: the reach of shoulder to hand
+  /// centroid (upper arm + forearm + half the hand = 0.386 H after Drillis and Contini, 0.75 m
+  /// at H = 1.95 m) plus the error of a shoulder placed from the face, metres.
+  double max_reach_m = 0.9;
+  /// Hands are in front of or beside the body: a blob whose measured depth lies more than this
+  /// behind the face is background seen past the body (floor, wall), metres.
+  double max_behind_face_m = 0.4;
+  /// Continuity: a hand lost k frames ago takes the blob with the highest
+  /// area x exp(-d^2 / (2 s^2)), d = distance from where the hand is predicted now (last estimate
+  /// plus its last velocity, for at most `memory_frames`), s = continuity_sigma_m +
+  /// k * continuity_growth_m; metres.
+  double continuity_sigma_m = 0.15;
+  double continuity_growth_m = 0.05;
+  /// A hand lost longer than this has no memory left: the paper's rule (largest blobs, left or
+  /// right by their side of the face), frames.
+  int memory_frames = 10;
+  /// A hand without memory weighs a blob on its own side of the face (the paper's left/right
+  /// rule) by own_side_prior and one on the other side by other_side_prior.
+  double own_side_prior = 0.5;
+  double other_side_prior = 0.25;
+  /// A face lost less than person_memory_frames ago is re-detected only in person candidates
+  /// within person_gate_m + frames x person_gate_growth_m of where it was (horizontal distance
+  /// from the candidate's box and depth difference), metres; a person who walked out of the view
+  /// is not replaced by the furniture behind.
+  int person_memory_frames = 30;
+  double person_gate_m = 0.6;
+  double person_gate_growth_m = 0.1;
+  /// Algorithm 1's N = 0 rule (no cascade face, the upper-most part of the region): the guessed
+  /// box must have at least this share of generically skin-coloured pixels (detect::
+  /// GenericSkinShare), else the candidate has no face.
+  double fallback_min_skin_share = 0.25;
+};
+
 struct BodyTrackerOptions {
   detect::DepthOptions depth;
   detect::PersonSegmenterOptions person;
@@ -97,9 +140,7 @@ struct BodyTrackerOptions {
   /// sqrt(dt * rate) times more (a random walk), at most max_diffusion_scale times, frames/s.
   double reference_fps = 30.0;
   double max_diffusion_scale = 3.0;
-  /// Hand re-detection ignores skin within this distance of the tracked face (the head with its
-  /// sides and neck), metres.
-  double face_exclusion_radius_m = 0.12;
+  HandRedetectionOptions redetection;
   /// While a hand is lost, hand detection runs every this many frames (1 = every frame).
   int hand_redetect_interval = 1;
   /// Seed of all three filters (each derives its own stream).
@@ -138,10 +179,11 @@ struct BodyTrackerSummary {
   std::int64_t frames = 0;
   std::int64_t full_detections = 0;
   std::int64_t hand_detections = 0;
-  std::int64_t face_viola_jones = 0;              ///< detections where the cascade found the face
-  std::int64_t face_fallback = 0;                 ///< Algorithm 1's N = 0 rule
-  std::int64_t failures = 0;                      ///< parts given up by the similarity check
-  std::int64_t removed_particles = 0;             ///< by repulsion
+  std::int64_t face_viola_jones = 0;     ///< detections where the cascade found the face
+  std::int64_t face_fallback = 0;        ///< Algorithm 1's N = 0 rule
+  std::int64_t failures = 0;             ///< parts given up by the similarity check
+  std::int64_t rejected_detections = 0;  ///< hand blobs whose centre scored below min_confidence
+  std::int64_t removed_particles = 0;    ///< by repulsion
   std::array<std::int64_t, 3> observed_frames{};  ///< head, left hand, right hand
   std::string BriefReport() const;
 };

@@ -15,6 +15,8 @@ bool ParticleFilterOptions::IsValid(std::string* why) const {
     reason = "diffusion_sigma_m must be >= 0";
   else if (!(velocity_gain >= 0.0 && velocity_gain <= 1.0))
     reason = "velocity_gain must be in [0, 1]";
+  else if (!(constant_velocity_share >= 0.0 && constant_velocity_share <= 1.0))
+    reason = "constant_velocity_share must be in [0, 1]";
   if (why) *why = reason;
   return reason.empty();
 }
@@ -29,23 +31,29 @@ ParticleFilter3D::ParticleFilter3D(const ParticleFilterOptions& options)
 }
 
 void ParticleFilter3D::Initialize(const Eigen::Vector3d& p_camera, double spread_m,
-                                  double z_spread_m) {
+                                  double z_spread_m, const Eigen::Vector3d& velocity) {
   for (auto& p : particles_) {
     p = p_camera + Eigen::Vector3d(spread_m * normal_(rng_), spread_m * normal_(rng_),
                                    z_spread_m * normal_(rng_));
   }
   std::fill(weights_.begin(), weights_.end(), 1.0 / particles_.size());
   last_estimate_ = p_camera;
-  velocity_.setZero();
-  has_velocity_ = false;
+  velocity_ = velocity;
+  has_velocity_ = !velocity.isZero();
   initialized_ = true;
 }
 
 void ParticleFilter3D::Predict(double sigma_scale) {
-  const Eigen::Vector3d drift = options_.velocity_gain * velocity_;
+  const Eigen::Vector3d damped = options_.velocity_gain * velocity_;
   const double s = options_.diffusion_sigma_m * sigma_scale;
-  for (auto& p : particles_) {
-    p += drift + Eigen::Vector3d(s * normal_(rng_), s * normal_(rng_), s * normal_(rng_));
+  const double share = options_.constant_velocity_share;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    // Every 1/share-th particle keeps the whole velocity, spread evenly over the index so that
+    // both motion models sample every region of the resampled cloud.
+    const bool constant_velocity =
+        std::floor((i + 1) * share) > std::floor(static_cast<double>(i) * share);
+    particles_[i] += (constant_velocity ? velocity_ : damped) +
+                     Eigen::Vector3d(s * normal_(rng_), s * normal_(rng_), s * normal_(rng_));
   }
 }
 

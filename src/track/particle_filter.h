@@ -21,6 +21,11 @@ struct ParticleFilterOptions {
   /// Drift: this share of the estimate's last frame-to-frame displacement is added to every
   /// particle before diffusion (0 = pure random walk).
   double velocity_gain = 0.5;
+  /// Share of the particles that move by the whole last displacement (constant velocity) instead
+  /// of velocity_gain of it: the mixture keeps both a hand that goes on moving (Move_To at 10
+  /// frames/s: up to 25 cm per frame) and one that stops (Point_To). 0 = all drift by
+  /// velocity_gain.
+  double constant_velocity_share = 0.5;
   /// Seed of the filter's own generator.
   std::uint64_t seed = 1;
 
@@ -42,8 +47,10 @@ class ParticleFilter3D {
   /// @throws std::invalid_argument if the options are invalid.
   explicit ParticleFilter3D(const ParticleFilterOptions& options = {});
 
-  /// Particles drawn around `p_camera` with sigma spread_m in x and y and z_spread_m in z.
-  void Initialize(const Eigen::Vector3d& p_camera, double spread_m, double z_spread_m);
+  /// Particles drawn around `p_camera` with sigma spread_m in x and y and z_spread_m in z, moving
+  /// at `velocity` (metres per frame) from the next Predict on.
+  void Initialize(const Eigen::Vector3d& p_camera, double spread_m, double z_spread_m,
+                  const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero());
   bool initialized() const { return initialized_; }
 
   /// Drift and diffusion of every particle; the diffusion sigma is multiplied by sigma_scale
@@ -91,8 +98,15 @@ class ParticleFilter3D {
   Eigen::Vector3d Estimate();
   /// Systematic resampling; remembers `estimate` for the next drift.
   void Resample(const Eigen::Vector3d& estimate);
-  /// Where the part is expected this frame before measurement (last estimate plus drift).
-  Eigen::Vector3d Predicted() const { return last_estimate_ + options_.velocity_gain * velocity_; }
+  /// Where the part is expected this frame before measurement: the last estimate plus the
+  /// particles' mean drift.
+  Eigen::Vector3d Predicted() const {
+    const double gain = options_.constant_velocity_share +
+                        (1.0 - options_.constant_velocity_share) * options_.velocity_gain;
+    return last_estimate_ + gain * velocity_;
+  }
+  /// The last frame-to-frame displacement of the estimate, metres per frame.
+  const Eigen::Vector3d& velocity() const { return velocity_; }
 
   const std::vector<Eigen::Vector3d>& particles() const { return particles_; }
   const std::vector<double>& weights() const { return weights_; }

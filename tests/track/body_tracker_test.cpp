@@ -112,7 +112,8 @@ TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
     const BodyState state = tracker.Process(Input(frame, i));
     EXPECT_TRUE(state.head.observed());
     if (out && i >= 12) {
-      EXPECT_FALSE(state.right_hand.observed()) << "frame " << i;
+      EXPECT_FALSE(state.right_hand.observed())
+          << "frame " << i << " at " << state.right_hand.p_camera.transpose();
     }
     if (i == 20) returned_at = i;
     if (returned_at >= 0 && recovered_at < 0 &&
