@@ -270,12 +270,30 @@ struct ObjectTracker::Impl {
     const float* ranges[] = {hue_range};
     const cv::Mat hsv_roi = hsv(window);
     cv::calcHist(&hsv_roi, 1, channels, mask_roi, hist, 1, bins, ranges);
-    cv::normalize(hist, hist, 0, 255, cv::NORM_MINMAX);
-    BackProject();
-    // Contrast: the window's colour must be rarer in the ring around it (3x the window).
+    // Background-weighted histogram (Comaniciu, Ramesh, Meer 2003, "Kernel-based object
+    // tracking", sec. 6.1): a hue also common in the ring around the window (the table under a
+    // box, the wall behind a clock) is weighted down by min(o* / o(b), 1), o the ring's hue
+    // histogram and o* its smallest non-zero bin.
     const cv::Rect ring_box = cv::Rect(window.x - window.width, window.y - window.height,
                                        3 * window.width, 3 * window.height) &
                               image;
+    cv::Mat ring_mask = colour_mask(ring_box).clone();
+    ring_mask(window - ring_box.tl()).setTo(0);
+    const cv::Mat hsv_ring = hsv(ring_box);
+    cv::Mat ring_hist;
+    cv::calcHist(&hsv_ring, 1, channels, ring_mask, ring_hist, 1, bins, ranges);
+    float ring_min = 0;
+    for (int b = 0; b < options.hue_bins; ++b) {
+      const float o = ring_hist.at<float>(b);
+      if (o > 0 && (ring_min == 0 || o < ring_min)) ring_min = o;
+    }
+    for (int b = 0; b < options.hue_bins; ++b) {
+      const float o = ring_hist.at<float>(b);
+      if (o > 0) hist.at<float>(b) *= std::min(1.0f, ring_min / o);
+    }
+    cv::normalize(hist, hist, 0, 255, cv::NORM_MINMAX);
+    BackProject();
+    // Contrast: the window's colour must be rarer in the ring around it (3x the window).
     const double inside_sum = cv::sum(back_projection(window))[0];
     const double ring_sum = cv::sum(back_projection(ring_box))[0] - inside_sum;
     const double inside = inside_sum / window.area();

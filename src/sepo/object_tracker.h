@@ -32,8 +32,9 @@ struct StereoGeometry {
 
 struct ObjectTrackerOptions {
   /// Side of the start window around the projected hit point, metres at the hit point's depth
-  /// (SEPO: "in the neighborhood region"; no number given). 12 cm is about SEPO's accuracy.
-  double start_window_m = 0.12;
+  /// (SEPO: "in the neighborhood region"; no number given). 20 cm is twice SEPO's accuracy
+  /// (9.6 cm), so the window holds the object when the hit point misses it by that much.
+  double start_window_m = 0.20;
   int min_start_window_px = 8;  ///< the start window is never smaller than this, pixels
   /// Hue histogram bins over OpenCV's 0..180 hue (OpenCV's camshiftdemo uses 16).
   int hue_bins = 16;

@@ -37,8 +37,9 @@ constexpr double kWallX = 1.2, kPosterZ = 3.9, kPosterHeight = 1.45;
 // Floor: the 3 x 3 plateau of 50 cm squares, its near edge at z = 4.8 m (the level camera sees
 // the floor from 4.3 m on).
 constexpr double kPlateauNearZ = 4.8;
-// The moved take: the table nearer (its near edge at 1.6 m), the object 2 m from the camera.
-constexpr double kNearTableZ = 2.2;
+// The moved take: the table nearer (its near edge at 1.9 m), the object 2.5 m from the camera
+// (the level camera 1.3 m up sees a 67 cm table top only beyond 2.1 m).
+constexpr double kNearTableZ = 2.5;
 
 struct Place {
   Eigen::Vector2d xz;
@@ -53,8 +54,9 @@ std::vector<Place> PlacesOf(SepoScenario scenario) {
       return {{{-0.4 - 0.5, 2.85}, 90.0}};
     case SepoScenario::kFloor:  // three places around the plateau
       return {{{-1.5, 5.4}, 90.0}, {{1.6, 5.6}, -90.0}, {{-0.9, 4.4}, 140.0}};
-    case SepoScenario::kMoved:  // behind the table, facing the robot
-      return {{{0.0, kNearTableZ + 0.6 + 0.5}, 0.0}};
+    case SepoScenario::kMoved:  // at the table's near left corner, facing the box
+      // (the level camera and the person then see the same face of the box)
+      return {{{-0.6, kNearTableZ - 0.75}, 130.0}};
   }
   return {};
 }
@@ -210,13 +212,10 @@ bool DistinctColour(const RenderedFrame& frame, const StereoCameraModel& camera,
   if (cv::countNonZero(on) < 30) return false;
   const cv::Scalar mean = cv::mean(hsv, on);
   if (mean[1] < 90) return false;
-  const cv::Rect box = cv::boundingRect(on);
-  const cv::Rect ring =
-      cv::Rect(box.x - box.width, box.y - box.height, 3 * box.width, 3 * box.height) &
-      cv::Rect(0, 0, on.cols, on.rows);
+  // Similar coloured pixels anywhere else in the view (the object is carried across it).
   int similar = 0, total = 0;
-  for (int v = ring.y; v < ring.y + ring.height; ++v) {
-    for (int u = ring.x; u < ring.x + ring.width; ++u) {
+  for (int v = 0; v < on.rows; ++v) {
+    for (int u = 0; u < on.cols; ++u) {
       if (on.at<std::uint8_t>(v, u)) continue;
       ++total;
       const cv::Vec3b c = hsv.at<cv::Vec3b>(v, u);
@@ -224,7 +223,7 @@ bool DistinctColour(const RenderedFrame& frame, const StereoCameraModel& camera,
       if (c[1] >= 60 && std::min(dh, 180 - dh) < 12) ++similar;
     }
   }
-  return total > 0 && similar < 0.05 * total;
+  return total > 0 && similar < 0.02 * total;
 }
 
 }  // namespace
@@ -340,12 +339,17 @@ World MakeSepoWorld(SepoScenario scenario) {
     }
     case SepoScenario::kMoved: {
       const double top = fy - kTableHeight;
+      // A 0.6 m wide table, so the person beside it stays in the view at 2 m.
       objects.push_back(
-          Box("table", {0, fy - 0.5 * kTableHeight, kNearTableZ}, {0.8, kTableHeight, 1.2}));
-      // The object that will be carried away, 2 m from the camera, and two that stay.
-      objects.push_back(Box("big_cereal_box", {0.15, top - 0.15, 2.0}, {0.2, 0.3, 0.07}));
-      objects.push_back(Box("medium_mug", {-0.2, top - 0.05, 2.3}, {0.09, 0.1, 0.09}));
-      objects.push_back(Box("small_apple", {-0.05, top - 0.04, 2.6}, {0.08, 0.08, 0.08}));
+          Box("table", {0, fy - 0.5 * kTableHeight, kNearTableZ}, {0.6, kTableHeight, 1.2}));
+      // The object that will be carried away (its broad side towards the camera), and two that
+      // stay.
+      objects.push_back(
+          Box("big_cereal_box", {0.1, top - 0.15, kNearTableZ - 0.05}, {0.22, 0.3, 0.1}));
+      objects.push_back(
+          Box("medium_mug", {-0.15, top - 0.05, kNearTableZ + 0.3}, {0.09, 0.1, 0.09}));
+      objects.push_back(
+          Box("small_apple", {0.05, top - 0.04, kNearTableZ + 0.45}, {0.08, 0.08, 0.08}));
       break;
     }
   }
@@ -420,6 +424,24 @@ std::vector<SepoTake> MakeSepoTakes(SepoScenario scenario, const Subject& subjec
     takes.push_back(std::move(take));
   }
   return takes;
+}
+
+std::uint64_t ChooseSepoRenderSeed(const SepoTake& take, const SimulatedTake& simulated,
+                                   const StereoCameraModel& camera, const RenderOptions& options,
+                                   std::uint64_t base_seed) {
+  if (!take.motion) return base_seed;
+  const World world = MakeSepoWorld(take.scenario);
+  const dataset::SceneObject* object = world.scene.Find(take.motion->object_id);
+  POINTING_CHECK(object != nullptr, "moved object not in the scene");
+  for (std::uint64_t attempt = 0; attempt < 64; ++attempt) {
+    const std::uint64_t candidate = DeriveSeed(base_seed, {attempt});
+    Renderer probe(world, camera, options, candidate);
+    probe.SetSubject(take.script.subject);
+    RenderedFrame f;
+    probe.Render(simulated.poses.front(), &f);
+    if (DistinctColour(f, camera, *object)) return candidate;
+  }
+  return base_seed;
 }
 
 void RenderSepoTake(
@@ -504,23 +526,8 @@ SimulationSummary WriteSepoDataset(const std::filesystem::path& root,
           std::uint64_t seed = DeriveSeed(options.seed, {kSepoKey, 0x52454e44ULL /*REND*/,
                                                          static_cast<std::uint64_t>(subject.index),
                                                          static_cast<std::uint64_t>(scenario)});
-          if (sepo.motion) {
-            // SEPO II.C assumes a uniformly coloured object: the first render seed whose paint
-            // of the moved object is saturated and unlike its surroundings.
-            World world = MakeSepoWorld(scenario);
-            const dataset::SceneObject* object = world.scene.Find(sepo.motion->object_id);
-            for (std::uint64_t attempt = 0; attempt < 64; ++attempt) {
-              const std::uint64_t candidate = DeriveSeed(seed, {attempt});
-              Renderer probe(world, camera, render_options, candidate);
-              probe.SetSubject(subject);
-              RenderedFrame f;
-              probe.Render(simulated.poses.front(), &f);
-              if (DistinctColour(f, camera, *object)) {
-                seed = candidate;
-                break;
-              }
-            }
-          }
+          if (sepo.motion)
+            seed = ChooseSepoRenderSeed(sepo, simulated, camera, render_options, seed);
           dataset::FrameIndex index;
           std::ofstream object_csv;
           if (sepo.motion) {

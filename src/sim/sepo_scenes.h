@@ -103,6 +103,15 @@ struct SepoObjectTruth {
   int visible_pixels = 0;
 };
 
+/// SEPO II.C assumes a uniformly coloured object: for the moved take, the first render seed
+/// derived from `base_seed` whose paint of the moved object is saturated (mean HSV saturation
+/// >= 90 of 255) and rare in the rest of the view (< 2 % of the other pixels coloured within 12
+/// hue steps, as the object is carried across the view);
+/// base_seed for other takes or when none of 64 qualifies.
+std::uint64_t ChooseSepoRenderSeed(const SepoTake& take, const SimulatedTake& simulated,
+                                   const StereoCameraModel& camera, const RenderOptions& options,
+                                   std::uint64_t base_seed);
+
 /// Renders every frame of a simulated SEPO take (the moved object moved frame by frame) and
 /// calls `frame(k, rendered, truth)` in order. `render_seed` fixes illumination and textures.
 void RenderSepoTake(

@@ -1,0 +1,73 @@
+// pointing-sepo-sim: writes SEPO's scenes (src/sim/sepo_scenes.h, docs/sepo.md) as a labelled
+// dataset in the recording format.
+//
+//   pointing-sepo-sim --out DATASET [--scenario wall|table|floor|moved|all] [--subjects 9]
+//                     [--seed 1] [--fps 10] [--render] [--resolution 320x240] [--no-noise]
+//
+// stdout: one JSON object {"summary": {...}}. stderr: logs. Exit code 2 on bad options.
+// (Until pointing-sim gets `--sepo`, which its owner adds; the library call is the same.)
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "sim/sepo_scenes.h"
+
+namespace po = boost::program_options;
+using pointing::sim::SepoScenario;
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("pointing-sepo-sim");
+  spdlog::set_default_logger(logger);
+  try {
+    pointing::sim::SepoSceneOptions options;
+    std::string out, scenario = "all";
+    long long seed = 1;
+    bool no_noise = false;
+    po::options_description desc("pointing-sepo-sim options");
+    desc.add_options()("help,h", "show this help")("out", po::value(&out),
+                                                   "dataset folder to write (required)")(
+        "scenario", po::value(&scenario)->default_value("all"), "wall, table, floor, moved or all")(
+        "subjects", po::value(&options.subjects)->default_value(9), "people (SEPO: nine)")(
+        "seed", po::value(&seed)->default_value(1), "fixes people, targets and gestures")(
+        "fps", po::value(&options.fps)->default_value(10.0), "sampling rate, frames/s")(
+        "render", po::bool_switch(&options.render),
+        "render every take (the moved take is always rendered)")(
+        "resolution", po::value(&options.resolution)->default_value("320x240"),
+        "320x240 or 640x480")("image-format",
+                              po::value(&options.image_format)->default_value("png"), "png or jpg")(
+        "no-noise", po::bool_switch(&no_noise), "tracks.csv = truth");
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    if (out.empty()) throw std::invalid_argument("--out DATASET is required");
+    if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
+    options.seed = static_cast<std::uint64_t>(seed);
+    options.noise = !no_noise;
+    std::vector<SepoScenario> scenarios;
+    if (scenario == "all") {
+      scenarios = {SepoScenario::kWall, SepoScenario::kTable, SepoScenario::kFloor,
+                   SepoScenario::kMoved};
+    } else if (const auto s = pointing::sim::ParseSepoScenario(scenario)) {
+      scenarios.push_back(*s);
+    } else {
+      throw std::invalid_argument("--scenario must be wall, table, floor, moved or all, not '" +
+                                  scenario + "'");
+    }
+    const auto summary = pointing::sim::WriteSepoDataset(out, scenarios, options);
+    spdlog::info("{}", summary.BriefReport());
+    nlohmann::ordered_json result;
+    result["summary"] = nlohmann::json::parse(summary.ToJson());
+    std::cout << result.dump() << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "pointing-sepo-sim: " << e.what() << std::endl;
+    return 2;
+  }
+}
