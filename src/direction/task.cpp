@@ -36,24 +36,30 @@ double Cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
 
-// Andrew's monotone chain; counter-clockwise, no repeated first point.
-std::vector<Vec2> ConvexHull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+// A box's outline after clipping: at most its 8 corners plus one point per clipped edge (12).
+constexpr std::size_t kMaxOutline = 20;
+
+// Andrew's monotone chain over pts[0, n) (sorted in place) into hull (room for 2 n points);
+// counter-clockwise, no repeated first point. Returns the hull's size. Fixed arrays: no heap
+// allocation per call (docs/performance.md).
+std::size_t ConvexHull(Vec2* pts, std::size_t n, Vec2* hull) {
+  std::sort(pts, pts + n, [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
-  if (pts.size() < 3) return pts;
-  std::vector<Vec2> hull(2 * pts.size());
+  if (n < 3) {
+    std::copy(pts, pts + n, hull);
+    return n;
+  }
   std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     while (k >= 2 && Cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
     hull[k++] = pts[i];
   }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+  for (std::size_t i = n - 1, t = k + 1; i-- > 0;) {
     while (k >= t && Cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
     hull[k++] = pts[i];
   }
-  hull.resize(k - 1);
-  return hull;
+  return k - 1;
 }
 
 double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
@@ -64,14 +70,14 @@ double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
 }
 
 // Signed distance from the origin to a convex polygon: negative inside.
-double SignedDistanceFromOrigin(const std::vector<Vec2>& hull) {
+double SignedDistanceFromOrigin(const Vec2* hull, std::size_t n) {
   const Vec2 o = Vec2::Zero();
-  if (hull.size() == 1) return hull[0].norm();
+  if (n == 1) return hull[0].norm();
   double d = std::numeric_limits<double>::infinity();
-  bool inside = hull.size() >= 3;
-  for (std::size_t i = 0; i < hull.size(); ++i) {
+  bool inside = n >= 3;
+  for (std::size_t i = 0; i < n; ++i) {
     const Vec2& a = hull[i];
-    const Vec2& b = hull[(i + 1) % hull.size()];
+    const Vec2& b = hull[(i + 1) % n];
     d = std::min(d, DistanceToSegment(o, a, b));
     if (Cross(a, b, o) < 0) inside = false;
   }
@@ -132,11 +138,12 @@ std::optional<TargetCandidate> AngularDistance(const Ray& ray, const SceneObject
   const auto corners = Corners(box);
   std::array<double, 8> t;
   for (int i = 0; i < 8; ++i) t[i] = (corners[i] - ray.origin).dot(d);
-  std::vector<Vec2> projected;
+  std::array<Vec2, kMaxOutline> projected;
+  std::size_t n = 0;
   auto add = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d r = p - ray.origin;
     const double depth = std::max(r.dot(d), kMinDepth);
-    projected.emplace_back(r.dot(e1) / depth, r.dot(e2) / depth);
+    projected[n++] = Vec2(r.dot(e1) / depth, r.dot(e2) / depth);
   };
   for (int i = 0; i < 8; ++i) {
     if (t[i] >= kMinDepth) add(corners[i]);
@@ -151,8 +158,10 @@ std::optional<TargetCandidate> AngularDistance(const Ray& ray, const SceneObject
       add(corners[i] + s * (corners[j] - corners[i]));
     }
   }
-  if (projected.empty()) return std::nullopt;
-  const double signed_dist = SignedDistanceFromOrigin(ConvexHull(std::move(projected)));
+  if (n == 0) return std::nullopt;
+  std::array<Vec2, 2 * kMaxOutline> hull;
+  const std::size_t hull_size = ConvexHull(projected.data(), n, hull.data());
+  const double signed_dist = SignedDistanceFromOrigin(hull.data(), hull_size);
   c.signed_angle_deg = std::copysign(std::atan(std::abs(signed_dist)) * kRadToDeg, signed_dist);
   c.angle_deg = std::max(0.0, c.signed_angle_deg);
   return c;
@@ -195,9 +204,19 @@ std::optional<Eigen::Vector3d> IntersectPlane(const Ray& ray, const Eigen::Vecto
 
 TaskResolution ResolveTask(const Ray& ray, const dataset::Scene& scene,
                            const TaskOptions& options) {
+  TaskResolution out;
+  ResolveTask(ray, scene, options, &out);
+  return out;
+}
+
+void ResolveTask(const Ray& ray, const dataset::Scene& scene, const TaskOptions& options,
+                 TaskResolution* resolution) {
   std::string why;
   POINTING_CHECK(options.IsValid(&why), "TaskOptions: " + why);
-  TaskResolution out;
+  TaskResolution& out = *resolution;
+  out.candidates.clear();  // keeps its capacity
+  out.confidence = 0.0;
+  out.cursor.reset();
   out.direction_camera = ray.direction;
   out.floor_point_camera =
       IntersectPlane(ray, scene.floor_point, scene.floor_normal, options.max_floor_distance_m);
@@ -232,7 +251,7 @@ TaskResolution ResolveTask(const Ray& ray, const dataset::Scene& scene,
     if (!occluded) {
       out.task = Task::kVirtualMouse;
       out.cursor = std::move(cursor);
-      return out;
+      return;
     }
   }
   if (!out.candidates.empty()) {
@@ -241,10 +260,9 @@ TaskResolution ResolveTask(const Ray& ray, const dataset::Scene& scene,
     const double s = out.candidates.front().signed_angle_deg;
     out.confidence =
         tol > 0.0 ? std::clamp((tol - s) / (2.0 * tol), 0.0, 1.0) : (s <= 0 ? 1.0 : 0.0);
-    return out;
+    return;
   }
   out.task = Task::kRobotGuidance;
-  return out;
 }
 
 }  // namespace pointing::direction

@@ -92,5 +92,10 @@ std::optional<Eigen::Vector3d> IntersectPlane(const Ray& ray, const Eigen::Vecto
 /// @throws std::invalid_argument if the options are invalid.
 TaskResolution ResolveTask(const Ray& ray_camera, const dataset::Scene& scene,
                            const TaskOptions& options = {});
+/// The same into `*out`, reusing its storage: once `out->candidates` has grown to the number of
+/// candidates a frame has, no heap allocation per call (object ids of up to 15 characters stay in
+/// std::string's own buffer).
+void ResolveTask(const Ray& ray_camera, const dataset::Scene& scene, const TaskOptions& options,
+                 TaskResolution* out);
 
 }  // namespace pointing::direction

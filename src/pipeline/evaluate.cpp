@@ -129,7 +129,7 @@ bool EvaluateTake(const dataset::Take& take, const dataset::Scene& scene,
   std::vector<Event> events;
   for (const auto& row : take.tracks) {
     const PhaseEstimate estimate = provider->Step(row);
-    auto frame = recognizer.Process(row, estimate);
+    const auto& frame = recognizer.Process(row, estimate);
     events.insert(events.end(), frame.events.begin(), frame.events.end());
     ++report.frames;
 

@@ -116,11 +116,25 @@ void EventGenerator::ResetWindow() {
 }
 
 std::vector<Event> EventGenerator::Update(const FrameState& s) {
-  POINTING_CHECK(!last_time_s_ || s.time_s >= *last_time_s_,
-                 "EventGenerator: time_s decreased at frame " + std::to_string(s.frame));
-  last_time_s_ = s.time_s;
-  ++counts_.frames;
   std::vector<Event> out;
+  Update(s.frame, s.time_s, s.phase, s.ray_camera ? &*s.ray_camera : nullptr,
+         s.task ? &*s.task : nullptr, &out);
+  return out;
+}
+
+void EventGenerator::Update(std::int64_t frame, double time_s, Phase phase,
+                            const direction::Ray* ray_camera, const direction::TaskResolution* task,
+                            std::vector<Event>* events) {
+  POINTING_CHECK(!last_time_s_ || time_s >= *last_time_s_,
+                 "EventGenerator: time_s decreased at frame " + std::to_string(frame));
+  last_time_s_ = time_s;
+  ++counts_.frames;
+  std::vector<Event>& out = *events;
+  struct {
+    std::int64_t frame;
+    double time_s;
+    Phase phase;
+  } s{frame, time_s, phase};
   auto emit = [&](auto body) {
     out.push_back(Event{s.frame, s.time_s, gesture_, std::move(body)});
   };
@@ -137,42 +151,42 @@ std::vector<Event> EventGenerator::Update(const FrameState& s) {
     phase_ = s.phase;
   }
 
-  const bool resolved = s.ray_camera && s.task;
+  const bool resolved = ray_camera && task;
   if (phase_ == Phase::kPointTo && !decided_) {
     WindowKind kind = WindowKind::kNone;
     if (resolved) {
-      if (s.task->task == Task::kTargetSelection && s.task->target()) kind = WindowKind::kTarget;
-      if (s.task->task == Task::kRobotGuidance)
-        kind = s.task->floor_point_camera ? WindowKind::kFloor : WindowKind::kDirection;
+      if (task->task == Task::kTargetSelection && task->target()) kind = WindowKind::kTarget;
+      if (task->task == Task::kRobotGuidance)
+        kind = task->floor_point_camera ? WindowKind::kFloor : WindowKind::kDirection;
     }
     const bool same = kind != WindowKind::kNone && kind == window_kind_ &&
-                      (kind != WindowKind::kTarget || s.task->target()->id == window_target_);
+                      (kind != WindowKind::kTarget || task->target()->id == window_target_);
     if (!same) {
       ResetWindow();
       if (kind != WindowKind::kNone) {
         window_kind_ = kind;
         window_start_s_ = s.time_s;
-        if (kind == WindowKind::kTarget) window_target_ = s.task->target()->id;
+        if (kind == WindowKind::kTarget) window_target_ = task->target()->id;
       }
     }
     if (kind != WindowKind::kNone) {
       ++window_frames_;
-      if (kind == WindowKind::kTarget) window_confidence_sum_ += s.task->confidence;
-      if (kind == WindowKind::kFloor) window_sum_ += *s.task->floor_point_camera;
-      if (kind == WindowKind::kDirection) window_sum_ += s.task->direction_camera;
+      if (kind == WindowKind::kTarget) window_confidence_sum_ += task->confidence;
+      if (kind == WindowKind::kFloor) window_sum_ += *task->floor_point_camera;
+      if (kind == WindowKind::kDirection) window_sum_ += task->direction_camera;
       const bool stable = window_frames_ >= options_.stable_frames &&
                           s.time_s - window_start_s_ >= options_.stable_s - 1e-9;
       if (stable) {
         if (kind == WindowKind::kTarget) {
           emit(TargetSelectedEvent{window_target_, window_confidence_sum_ / window_frames_,
-                                   s.task->target()->angle_deg, *s.ray_camera});
+                                   task->target()->angle_deg, *ray_camera});
           ++counts_.target_selected;
         } else {
           GuidanceEvent g;
-          g.ray_camera = *s.ray_camera;
+          g.ray_camera = *ray_camera;
           if (kind == WindowKind::kFloor) {
             g.floor_point_camera = window_sum_ / window_frames_;
-            g.direction_camera = s.ray_camera->direction;
+            g.direction_camera = ray_camera->direction;
           } else {
             g.direction_camera = window_sum_.normalized();
           }
@@ -187,11 +201,10 @@ std::vector<Event> EventGenerator::Update(const FrameState& s) {
 
   const bool cursor_phase =
       phase_ == Phase::kPointTo || (phase_ == Phase::kMoveTo && options_.cursor_in_move_to);
-  if (cursor_phase && resolved && s.task->task == Task::kVirtualMouse && s.task->cursor) {
-    emit(CursorEvent{*s.task->cursor});
+  if (cursor_phase && resolved && task->task == Task::kVirtualMouse && task->cursor) {
+    emit(CursorEvent{*task->cursor});
     ++counts_.cursor;
   }
-  return out;
 }
 
 }  // namespace pointing::pipeline

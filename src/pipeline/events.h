@@ -104,6 +104,12 @@ class EventGenerator {
   /// phase, then target_selected / guidance, then cursor.
   /// @throws std::invalid_argument if time_s decreases.
   std::vector<Event> Update(const FrameState& state);
+  /// The same without a FrameState copy: `ray_camera` / `task` may be null (no direction this
+  /// frame); the events are appended to `*out`. Allocates nothing once `out` has the capacity
+  /// (ids of up to 15 characters stay in std::string's own buffer).
+  void Update(std::int64_t frame, double time_s, dataset::Phase phase,
+              const direction::Ray* ray_camera, const direction::TaskResolution* task,
+              std::vector<Event>* out);
 
   const EventCounts& counts() const { return counts_; }
   std::int64_t gesture() const { return gesture_; }

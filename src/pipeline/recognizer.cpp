@@ -82,19 +82,21 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
   return in;
 }
 
-RecognizedFrame Recognizer::Process(const dataset::TrackRow& row) {
+const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row) {
   POINTING_CHECK(provider_ != nullptr, "Recognizer::Process(row): no phase provider");
   return Process(row, provider_->Step(row));
 }
 
-RecognizedFrame Recognizer::Process(const dataset::TrackRow& row, const PhaseEstimate& estimate) {
-  RecognizedFrame out;
+const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
+                                           const PhaseEstimate& estimate) {
+  RecognizedFrame& out = frame_;
   out.frame = row.frame;
   out.time_s = row.time_s;
   out.estimate = estimate;
   const direction::DirectionInput in = MakeDirectionInput(row, estimate, options_.estimators);
   out.pointing_hand = in.pointing_hand;
 
+  out.estimator_used.clear();
   out.ray_camera = estimator_->Estimate(in);
   if (out.ray_camera) {
     out.estimator_used = estimator_->name();
@@ -107,17 +109,22 @@ RecognizedFrame Recognizer::Process(const dataset::TrackRow& row, const PhaseEst
   }
   if (out.ray_camera) {
     ++summary_.frames_with_ray;
-    out.task = direction::ResolveTask(*out.ray_camera, scene_, options_.task);
+    // The task's storage moves between frame_.task and spare_task_, never freed.
+    if (!out.task) {
+      out.task = std::move(spare_task_);
+      if (!out.task) out.task.emplace();
+    }
+    direction::ResolveTask(*out.ray_camera, scene_, options_.task, &*out.task);
+  } else if (out.task) {
+    spare_task_ = std::move(out.task);
+    out.task.reset();
   }
   ++summary_.frames;
 
-  FrameState state;
-  state.frame = row.frame;
-  state.time_s = row.time_s;
-  state.phase = out.estimate.phase;
-  state.ray_camera = out.ray_camera;
-  state.task = out.task;
-  out.events = events_.Update(state);
+  out.events.clear();
+  events_.Update(row.frame, row.time_s, out.estimate.phase,
+                 out.ray_camera ? &*out.ray_camera : nullptr, out.task ? &*out.task : nullptr,
+                 &out.events);
   return out;
 }
 

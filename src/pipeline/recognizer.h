@@ -103,11 +103,13 @@ class Recognizer {
   Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> provider,
              const RecognizerOptions& options = {});
 
-  /// One frame through the provider, direction, task and events.
+  /// One frame through the provider, direction, task and events. The result lives in the
+  /// recognizer and is overwritten by the next call; its storage is reused, so in the steady
+  /// state a frame allocates nothing (docs/performance.md).
   /// @throws std::invalid_argument without a provider.
-  RecognizedFrame Process(const dataset::TrackRow& row);
+  const RecognizedFrame& Process(const dataset::TrackRow& row);
   /// The same with the provider's output given (e.g. computed once for several recognizers).
-  RecognizedFrame Process(const dataset::TrackRow& row, const PhaseEstimate& estimate);
+  const RecognizedFrame& Process(const dataset::TrackRow& row, const PhaseEstimate& estimate);
 
   /// X_robot_camera when the scene has a camera_pose.
   const std::optional<Eigen::Isometry3d>& X_robot_camera() const { return X_robot_camera_; }
@@ -123,6 +125,8 @@ class Recognizer {
   EventGenerator events_;
   std::optional<Eigen::Isometry3d> X_robot_camera_;
   RecognizerSummary summary_;
+  RecognizedFrame frame_;  // the last result; its vectors keep their capacity
+  std::optional<direction::TaskResolution> spare_task_;  // frame_.task's storage on rayless frames
 };
 
 }  // namespace pointing::pipeline

@@ -188,7 +188,7 @@ int Run(int argc, char** argv) {
     const auto t2 = Clock::now();
     const pipeline::PhaseEstimate estimate = cascade.Step(row);
     const auto t3 = Clock::now();
-    const pipeline::RecognizedFrame recognized = recognizer.Process(row, estimate);
+    const pipeline::RecognizedFrame& recognized = recognizer.Process(row, estimate);
     const auto t4 = Clock::now();
     if (k >= warmup) chain_wall_s += WallS() - w0;
     events += static_cast<std::int64_t>(recognized.events.size());

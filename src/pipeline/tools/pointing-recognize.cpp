@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
       pipeline::Recognizer recognizer(scene, factory(take, scene), options);
       for (const auto& row : take.tracks) {
         if (g_stop) break;
-        const auto frame = recognizer.Process(row);
+        const auto& frame = recognizer.Process(row);
         ++frames;
         if (trace) trace->Write(frame);
         if (!sink) continue;

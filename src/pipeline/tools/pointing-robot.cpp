@@ -306,7 +306,7 @@ int Run(int argc, char** argv) {
     dataset::TrackRow row = track::ToTrackRow(body);
     if (row.time_s <= last_time_s) row.time_s = std::nextafter(last_time_s, 1e300);
     last_time_s = row.time_s;
-    const pipeline::RecognizedFrame recognized = recognizer.Process(row);
+    const pipeline::RecognizedFrame& recognized = recognizer.Process(row);
     if (keep_tracks) tracks.push_back(row);
     for (const auto& event : recognized.events)
       sink->Write(pipeline::ToJson(event, recognizer.X_robot_camera()));
