@@ -22,6 +22,7 @@
 #include "capture/calibration.h"
 #include "pipeline/cascade_provider.h"
 #include "pipeline/recognizer.h"
+#include "pipeline/tools/camera_of.h"
 #include "sim/renderer.h"
 #include "sim/simulator.h"
 #include "track/body_tracker.h"
@@ -154,13 +155,7 @@ TEST(SteadyState, NoHeapAllocationPerFrameByTheProjectsCode) {
   capture::StereoCalibration calibration = simulator.camera().ToCalibration();
   calibration.rectified = false;  // real remap maps, as for a camera
   const capture::Rectification rectification = capture::ComputeRectification(calibration);
-  detect::StereoCamera camera;
-  camera.focal_px = rectification.focal_px;
-  camera.cx = rectification.principal_point.x;
-  camera.cy = rectification.principal_point.y;
-  camera.baseline_m = rectification.baseline_m;
-  camera.width = calibration.image_width;
-  camera.height = calibration.image_height;
+  const detect::StereoCamera camera = pipeline::CameraOf(calibration, rectification);
   const dataset::Scene& scene = simulator.world().scene;
   track::BodyTracker tracker(camera);
   pipeline::CascadePhaseProvider cascade(std::filesystem::path(POINTING_SOURCE_DIR) / "models",

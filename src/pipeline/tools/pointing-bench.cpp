@@ -35,6 +35,7 @@
 #include "hmm/model_io.h"
 #include "pipeline/cascade_provider.h"
 #include "pipeline/recognizer.h"
+#include "pipeline/tools/camera_of.h"
 #include "sim/renderer.h"
 #include "sim/simulator.h"
 #include "track/body_tracker.h"
@@ -74,18 +75,6 @@ double PeakRssMb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kilobytes
-}
-
-detect::StereoCamera CameraOf(const capture::StereoCalibration& calibration,
-                              const capture::Rectification& rectification) {
-  detect::StereoCamera camera;
-  camera.focal_px = rectification.focal_px;
-  camera.cx = rectification.principal_point.x;
-  camera.cy = rectification.principal_point.y;
-  camera.baseline_m = rectification.baseline_m;
-  camera.width = calibration.image_width;
-  camera.height = calibration.image_height;
-  return camera;
 }
 
 int Run(int argc, char** argv) {
@@ -145,7 +134,7 @@ int Run(int argc, char** argv) {
   capture::StereoCalibration calibration = simulator.camera().ToCalibration();
   calibration.rectified = false;
   const capture::Rectification rectification = capture::ComputeRectification(calibration);
-  const detect::StereoCamera camera = CameraOf(calibration, rectification);
+  const detect::StereoCamera camera = pipeline::CameraOf(calibration, rectification);
   const dataset::Scene& scene = simulator.world().scene;
 
   track::BodyTracker tracker(camera);

@@ -33,6 +33,7 @@
 #include "pipeline/config.h"
 #include "pipeline/recognizer.h"
 #include "pipeline/sinks.h"
+#include "pipeline/tools/camera_of.h"
 #include "pipeline/trace.h"
 #include "track/body_tracker.h"
 
@@ -66,18 +67,6 @@ std::optional<fs::path> SceneBeside(const fs::path& take) {
     if (fs::exists(p)) return p;
   }
   return std::nullopt;
-}
-
-detect::StereoCamera CameraOf(const capture::StereoCalibration& calibration,
-                              const capture::Rectification& rectification) {
-  detect::StereoCamera camera;
-  camera.focal_px = rectification.focal_px;
-  camera.cx = rectification.principal_point.x;
-  camera.cy = rectification.principal_point.y;
-  camera.baseline_m = rectification.baseline_m;
-  camera.width = calibration.image_width;
-  camera.height = calibration.image_height;
-  return camera;
 }
 
 double Quantile(std::vector<double> v, double q) {
@@ -244,7 +233,7 @@ int Run(int argc, char** argv) {
   }
 
   const capture::Rectification rectification = capture::ComputeRectification(*calibration);
-  const detect::StereoCamera camera = CameraOf(*calibration, rectification);
+  const detect::StereoCamera camera = pipeline::CameraOf(*calibration, rectification);
   track::BodyTrackerOptions tracker_options;
   tracker_options.seed = vm["seed"].as<std::uint64_t>();
   track::BodyTracker tracker(camera, tracker_options);
