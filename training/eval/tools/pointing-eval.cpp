@@ -13,6 +13,7 @@
 #include "dataset/io.h"
 #include "eval/evaluate.h"
 #include "eval/report.h"
+#include "eval/sepo.h"
 
 namespace po = boost::program_options;
 
@@ -75,9 +76,13 @@ int main(int argc, char** argv) {
     report_options.plots = !no_plots;
     if (vm.count("python")) report_options.python = vm["python"].as<std::string>();
     pointing::eval::WriteReport(report, summary, options, command_line, report_options);
+    // SEPO's accuracy study when the dataset has SEPO takes (docs/sepo.md); null otherwise.
+    const auto sepo = pointing::eval::AddSepoToReport(report, dataset, summary, options);
     spdlog::info("{}", summary.BriefReport());
     spdlog::info("wrote {}/report.json and report.md", report);
-    std::cout << pointing::eval::ReportToJson(summary, options).dump(2) << "\n";
+    auto json = pointing::eval::ReportToJson(summary, options);
+    if (!sepo.is_null()) json["sepo"] = sepo;
+    std::cout << json.dump(2) << "\n";
     return 0;
   } catch (const po::error& e) {
     std::cerr << "pointing-eval: " << e.what() << " (see --help)\n";
