@@ -1,7 +1,7 @@
 // pointing-sepo-sim: writes SEPO's scenes (src/sim/sepo_scenes.h, docs/sepo.md) as a labelled
 // dataset in the recording format.
 //
-//   pointing-sepo-sim --out DATASET [--scenario wall|table|floor|moved|all] [--subjects 9]
+//   pointing-sepo-sim --out DATASET [--scenario all|wall,table,floor,moved] [--subjects 9]
 //                     [--seed 1] [--fps 10] [--render] [--resolution 320x240] [--no-noise]
 //
 // stdout: one JSON object {"summary": {...}}. stderr: logs. Exit code 2 on bad options.
@@ -12,6 +12,7 @@
 #include <boost/program_options.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "sim/sepo_scenes.h"
 
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
     po::options_description desc("pointing-sepo-sim options");
     desc.add_options()("help,h", "show this help")("out", po::value(&out),
                                                    "dataset folder to write (required)")(
-        "scenario", po::value(&scenario)->default_value("all"), "wall, table, floor, moved or all")(
+        "scenario", po::value(&scenario)->default_value("all"),
+        "wall, table, floor, moved, a comma-separated list, or all")(
         "subjects", po::value(&options.subjects)->default_value(9), "people (SEPO: nine)")(
         "seed", po::value(&seed)->default_value(1), "fixes people, targets and gestures")(
         "fps", po::value(&options.fps)->default_value(10.0), "sampling rate, frames/s")(
@@ -50,15 +52,20 @@ int main(int argc, char** argv) {
     if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
     options.seed = static_cast<std::uint64_t>(seed);
     options.noise = !no_noise;
+    // "all" or a comma-separated list of scenarios.
     std::vector<SepoScenario> scenarios;
     if (scenario == "all") {
       scenarios = {SepoScenario::kWall, SepoScenario::kTable, SepoScenario::kFloor,
                    SepoScenario::kMoved};
-    } else if (const auto s = pointing::sim::ParseSepoScenario(scenario)) {
-      scenarios.push_back(*s);
     } else {
-      throw std::invalid_argument("--scenario must be wall, table, floor, moved or all, not '" +
-                                  scenario + "'");
+      std::stringstream list(scenario);
+      for (std::string name; std::getline(list, name, ',');) {
+        const auto s = pointing::sim::ParseSepoScenario(name);
+        if (!s)
+          throw std::invalid_argument("--scenario: '" + name +
+                                      "' is not wall, table, floor or moved (or all)");
+        scenarios.push_back(*s);
+      }
     }
     const auto summary = pointing::sim::WriteSepoDataset(out, scenarios, options);
     spdlog::info("{}", summary.BriefReport());
