@@ -7,6 +7,7 @@ add_library(pointing_capture STATIC
   depth.cpp
   pairing.cpp
   stereo_source.cpp
+  reconnecting_source.cpp
   source_files.cpp
   source_v4l2.cpp
   source_aravis.cpp
@@ -15,7 +16,7 @@ add_library(pointing::capture ALIAS pointing_capture)
 target_include_directories(pointing_capture PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pointing_capture
   PUBLIC pointing::common Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE pointing::dataset yaml-cpp spdlog::spdlog PkgConfig::ARAVIS PkgConfig::LIBV4L2)
+  PRIVATE pointing::dataset yaml-cpp spdlog::spdlog PkgConfig::ARAVIS PkgConfig::LIBV4L2 Threads::Threads)
 
 foreach(tool pointing-record pointing-calibrate pointing-replay)
   add_executable(${tool} tools/${tool}.cpp)

@@ -94,10 +94,11 @@ std::string SourceStats::BriefReport() const {
   char line[256];
   std::snprintf(line, sizeof(line),
                 "pairs=%lld unpaired_left=%lld unpaired_right=%lld dropped=%lld timeouts=%lld "
-                "skew_mean=%.3fms skew_max=%.3fms source_fps=%.2f",
+                "skipped=%lld reconnects=%lld skew_mean=%.3fms skew_max=%.3fms source_fps=%.2f",
                 static_cast<long long>(pairs), static_cast<long long>(unpaired_left),
                 static_cast<long long>(unpaired_right), static_cast<long long>(dropped),
-                static_cast<long long>(timeouts), 1e3 * mean_skew_s(), 1e3 * max_skew_s,
+                static_cast<long long>(timeouts), static_cast<long long>(skipped_frames),
+                static_cast<long long>(reconnects), 1e3 * mean_skew_s(), 1e3 * max_skew_s,
                 source_fps());
   return line;
 }

@@ -312,14 +312,24 @@ class AravisSource final : public SourceBase {
         frame->depth_mm.release();
         frame->sequence = pairer_.stats().pairs - 1;
         SyncStats();
+        left_images_at_last_pair_ = stats_.left_images;
+        right_images_at_last_pair_ = stats_.right_images;
         return SourceStatus::kFrame;
       }
       if (Clock::now() >= deadline) {
         SyncStats();
+        // One camera stalled while the other delivers: its partner's images pile up unpaired.
+        std::string stalled;
+        const std::int64_t got_left = stats_.left_images - left_images_at_last_pair_;
+        const std::int64_t got_right = stats_.right_images - right_images_at_last_pair_;
+        if (got_left == 0 && got_right > 0)
+          stalled = "; left camera " + cameras_[0]->id() + " stalled";
+        if (got_right == 0 && got_left > 0)
+          stalled = "; right camera " + cameras_[1]->id() + " stalled";
         return TimedOut("aravis: no complete frame within " + std::to_string(options_.timeout_s) +
                         " s from " + cameras_[0]->id() + "," + cameras_[1]->id() + " (left " +
-                        std::to_string(pairer_.queued_left()) + " and right " +
-                        std::to_string(pairer_.queued_right()) + " images waiting)");
+                        std::to_string(got_left) + " and right " + std::to_string(got_right) +
+                        " images since the last pair)" + stalled);
       }
       if (software && (!triggered_ || Clock::now() >= next_trigger_)) {
         next_trigger_ = Clock::now() + period;
@@ -367,6 +377,7 @@ class AravisSource final : public SourceBase {
   std::vector<std::unique_ptr<AravisCamera>> cameras_;
   StreamPairer pairer_;
   std::int64_t dropped_ = 0;
+  std::int64_t left_images_at_last_pair_ = 0, right_images_at_last_pair_ = 0;
   double trigger_period_s_ = 1.0 / 30.0;
   bool triggered_ = false;
   std::chrono::steady_clock::time_point next_trigger_;

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <spdlog/spdlog.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -19,7 +21,7 @@ namespace fs = std::filesystem;
 class TakeSource final : public SourceBase {
  public:
   TakeSource(const fs::path& dir, bool rgbd, const SourceOptions& options)
-      : dir_(dir), rgbd_(rgbd), realtime_(options.realtime) {
+      : dir_(dir), rgbd_(rgbd), realtime_(options.realtime), loops_(options.loop) {
     const std::string scheme = rgbd ? "rgbd" : "recording";
     if (!fs::is_directory(dir)) {
       throw SourceError(scheme + ":" + dir.string() + ": not a take folder (no such directory)");
@@ -55,48 +57,65 @@ class TakeSource final : public SourceBase {
       calibration_ = LoadCalibration(dir / "calibration.yml");
   }
 
+  // A frame whose images are missing, unreadable or inconsistent is skipped: counted in
+  // stats().skipped_frames, its reason in error() and in a warning (the first 10, then every
+  // 100th), and the next frame is delivered.
   SourceStatus Next(StereoFrame* frame) override {
-    if (next_ >= index_.rows.size()) return SourceStatus::kEndOfStream;
-    const dataset::FrameRow& row = index_.rows[next_++];
+    while (true) {
+      if (next_ >= index_.rows.size()) {
+        // loop=N: the take again, frames and times continuing after its end.
+        if (index_.rows.empty() || ++loop_ >= loops_) break;
+        const auto& first = index_.rows.front();
+        const auto& last = index_.rows.back();
+        const double period_s =
+            index_.rows.size() > 1 ? (last.time_s - first.time_s) / (index_.rows.size() - 1) : 0.1;
+        time_offset_s_ += last.time_s - first.time_s + period_s;
+        frame_offset_ += last.frame - first.frame + 1;
+        next_ = 0;
+      }
+      const dataset::FrameRow& row = index_.rows[next_++];
+      std::string why = Load(row, frame);
+      if (why.empty()) {
+        frame->left_time_s = frame->right_time_s = row.time_s + time_offset_s_;
+        frame->sequence = row.frame + frame_offset_;
+        if (realtime_) clock_.WaitFor(frame->left_time_s);
+        CountPair(*frame);
+        return SourceStatus::kFrame;
+      }
+      error_ = why + " (frame " + std::to_string(row.frame + frame_offset_) + " skipped)";
+      ++stats_.skipped_frames;
+      if (stats_.skipped_frames <= 10 || stats_.skipped_frames % 100 == 0) {
+        spdlog::warn("{} [{} skipped so far]", error_, stats_.skipped_frames);
+      }
+    }
+    return SourceStatus::kEndOfStream;
+  }
+
+  // Reads one row's images into `frame`; "" or why not.
+  std::string Load(const dataset::FrameRow& row, StereoFrame* frame) {
     const fs::path first = dir_ / row.first;
     const fs::path second = dir_ / row.second;
     cv::Mat& other = rgbd_ ? frame->depth_mm : frame->right;
-    if (!ReadImage(first, &frame->left)) {
-      ++stats_.dropped;
-      return Fail(first.string() + ": cannot read image (frame " + std::to_string(row.frame) + ")");
-    }
-    if (!ReadImage(second, &other)) {
-      ++stats_.dropped;
-      return Fail(second.string() + ": cannot read image (frame " + std::to_string(row.frame) +
-                  ")");
-    }
+    if (!ReadImage(first, &frame->left)) return first.string() + ": cannot read image";
+    if (!ReadImage(second, &other)) return second.string() + ": cannot read image";
     if (other.size() != frame->left.size()) {
-      ++stats_.dropped;
-      return Fail(second.string() + ": size " + std::to_string(other.cols) + "x" +
-                  std::to_string(other.rows) + " differs from " + first.string() + " (" +
-                  std::to_string(frame->left.cols) + "x" + std::to_string(frame->left.rows) + ")");
+      return second.string() + ": size " + std::to_string(other.cols) + "x" +
+             std::to_string(other.rows) + " differs from " + first.string() + " (" +
+             std::to_string(frame->left.cols) + "x" + std::to_string(frame->left.rows) + ")";
     }
     if (rgbd_) {
-      if (other.type() != CV_16UC1) {
-        ++stats_.dropped;
-        return Fail(second.string() + ": depth must be a 16-bit single-channel PNG (millimetres)");
-      }
+      if (other.type() != CV_16UC1)
+        return second.string() + ": depth must be a 16-bit single-channel PNG (millimetres)";
       frame->right.release();
     } else {
-      if (other.type() != frame->left.type()) {
-        ++stats_.dropped;
-        return Fail(second.string() + ": pixel type differs from " + first.string());
-      }
+      if (other.type() != frame->left.type())
+        return second.string() + ": pixel type differs from " + first.string();
       frame->depth_mm.release();
     }
-    frame->left_time_s = frame->right_time_s = row.time_s;
-    frame->sequence = row.frame;
-    if (realtime_) clock_.WaitFor(row.time_s);
-    CountPair(*frame);
-    return SourceStatus::kFrame;
+    return "";
   }
 
-  /// Decodes into `image`, reusing its buffer (and the file buffer) when sizes repeat.
+  /// Decodes into `image` (reusing the file buffer); false when unreadable.
   bool ReadImage(const fs::path& path, cv::Mat* image) {
     FILE* f = std::fopen(path.c_str(), "rb");
     if (f == nullptr) return false;
@@ -107,13 +126,19 @@ class TakeSource final : public SourceBase {
     const bool ok = size > 0 && std::fread(bytes_.data(), 1, bytes_.size(), f) == bytes_.size();
     std::fclose(f);
     if (!ok) return false;
+    // imdecode leaves `image` as it was when the data is not an image it can read (a truncated
+    // or corrupt file), so the previous frame's pixels would pass as this frame's: decode into
+    // a released Mat (one allocation per image, the price of never delivering a stale image).
+    image->release();
     cv::imdecode(bytes_, cv::IMREAD_UNCHANGED, image);
     return !image->empty();
   }
 
   std::string Describe() const override {
     return std::string(rgbd_ ? "rgbd:" : "recording:") + dir_.string() + " (" +
-           std::to_string(index_.rows.size()) + " frames" + (realtime_ ? ", realtime" : "") + ")";
+           std::to_string(index_.rows.size()) + " frames" +
+           (loops_ > 1 ? " x " + std::to_string(loops_) : "") + (realtime_ ? ", realtime" : "") +
+           ")";
   }
   std::optional<StereoCalibration> calibration() const override { return calibration_; }
 
@@ -123,6 +148,10 @@ class TakeSource final : public SourceBase {
   bool realtime_;
   dataset::FrameIndex index_;
   std::size_t next_ = 0;
+  int loops_ = 1;  // replays of the take (SourceOptions::loop)
+  int loop_ = 0;
+  double time_offset_s_ = 0;
+  std::int64_t frame_offset_ = 0;
   std::optional<StereoCalibration> calibration_;
   ReplayClock clock_;
   std::vector<uchar> bytes_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "capture/reconnecting_source.h"
 #include "capture/source_internal.h"
 
 namespace pointing::capture {
@@ -21,8 +22,10 @@ std::string Join(const std::vector<std::string>& items) {
 
 const std::vector<std::string>& KnownQueryKeys() {
   static const std::vector<std::string> keys = {
-      "max_skew_s",  "timeout_s", "realtime", "layout",       "width",   "height", "fps",
-      "exposure_us", "gain_db",   "trigger",  "trigger_line", "buffers", "grey"};
+      "max_skew_s",     "timeout_s", "realtime",    "layout",    "width",
+      "height",         "fps",       "exposure_us", "gain_db",   "trigger",
+      "trigger_line",   "buffers",   "grey",        "reconnect", "reconnect_initial_s",
+      "reconnect_max_s"};
   return keys;
 }
 
@@ -95,6 +98,14 @@ SourceOptions ApplyQuery(const SourceUri& uri, SourceOptions options) {
       options.buffers = ParseInt(key, value);
     } else if (key == "grey") {
       options.grey = ParseBool(key, value);
+    } else if (key == "loop") {
+      options.loop = ParseInt(key, value);
+    } else if (key == "reconnect") {
+      options.reconnect = ParseBool(key, value);
+    } else if (key == "reconnect_initial_s") {
+      options.reconnect_initial_s = ParseDouble(key, value);
+    } else if (key == "reconnect_max_s") {
+      options.reconnect_max_s = ParseDouble(key, value);
     } else {
       throw SourceError("unknown source option '" + key + "' (known: " + Join(KnownQueryKeys()) +
                         ")");
@@ -106,6 +117,9 @@ SourceOptions ApplyQuery(const SourceUri& uri, SourceOptions options) {
     throw SourceError("source options width, height and fps must be >= 0");
   }
   if (options.buffers < 2) throw SourceError("source option buffers must be >= 2");
+  if (options.loop < 1) throw SourceError("source option loop must be >= 1");
+  if (!(options.reconnect_initial_s > 0) || options.reconnect_max_s < options.reconnect_initial_s)
+    throw SourceError("source options: 0 < reconnect_initial_s <= reconnect_max_s");
   return options;
 }
 
@@ -183,8 +197,19 @@ std::unique_ptr<StereoSource> OpenSource(std::string_view text, const SourceOpti
   if (uri.scheme == "recording") return internal::OpenRecordingSource(uri, options);
   if (uri.scheme == "rgbd") return internal::OpenRgbdSource(uri, options);
   if (uri.scheme == "video") return internal::OpenVideoSource(uri, options);
-  if (uri.scheme == "v4l2") return internal::OpenV4l2Source(uri, options);
-  return internal::OpenAravisSource(uri, options);
+  ReconnectingSource::Opener open = [uri, options] {
+    return uri.scheme == "v4l2" ? internal::OpenV4l2Source(uri, options)
+                                : internal::OpenAravisSource(uri, options);
+  };
+  // Cameras: the first opening throws as it is (a missing device is a clear error at start);
+  // after that the cameras may come and go.
+  std::unique_ptr<StereoSource> first = open();
+  if (!options.reconnect) return first;
+  ReconnectOptions reconnect;
+  reconnect.initial_backoff_s = options.reconnect_initial_s;
+  reconnect.max_backoff_s = options.reconnect_max_s;
+  reconnect.max_wait_s = options.timeout_s;
+  return std::make_unique<ReconnectingSource>(std::move(open), std::move(first), reconnect);
 }
 
 namespace internal {

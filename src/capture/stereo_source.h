@@ -68,6 +68,9 @@ struct SourceOptions {
   /// File sources (recording:, rgbd:, video:): replay at the recorded timestamps (true) or as fast
   /// as possible (false).
   bool realtime = true;
+  /// recording: and rgbd: replay the take this many times, frame numbers and times continuing
+  /// (soak tests: scripts/soak.sh).
+  int loop = 1;
   Layout layout = Layout::kTwoStreams;
   /// Cameras: requested image size in pixels and frame rate in frames/s (0 = device default).
   int width = 0;
@@ -82,6 +85,11 @@ struct SourceOptions {
   int buffers = 4;
   /// Cameras: deliver grey images (CV_8UC1) instead of BGR.
   bool grey = false;
+  /// Cameras (aravis:, v4l2:): after a timeout or an error, close the cameras and reopen them
+  /// with exponential backoff (capture/reconnecting_source.h) instead of failing.
+  bool reconnect = true;
+  double reconnect_initial_s = 0.5;  ///< first wait before reopening, seconds (then doubled)
+  double reconnect_max_s = 8.0;      ///< longest wait between reopening attempts, seconds
 };
 
 /// Counts kept by every source. Unpaired images are never mixed into a pair; they are counted.
@@ -93,6 +101,9 @@ struct SourceStats {
   std::int64_t unpaired_right = 0;  ///< right images dropped
   std::int64_t dropped = 0;         ///< images lost before pairing (driver/transport errors)
   std::int64_t timeouts = 0;        ///< Next() calls that returned kTimeout
+  /// Recordings: frames skipped because an image was missing, unreadable or inconsistent.
+  std::int64_t skipped_frames = 0;
+  std::int64_t reconnects = 0;  ///< reconnecting camera sources: successful reopenings
   double max_skew_s = 0.0;          ///< largest |t_left - t_right| of a delivered pair
   double sum_skew_s = 0.0;          ///< sum of |t_left - t_right| over delivered pairs
   double first_time_s = 0.0;        ///< time_s() of the first delivered pair

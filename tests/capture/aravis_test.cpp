@@ -38,6 +38,25 @@ class FakeGvCamera {
     lock_fd_ = ::open("/tmp/pointing-fake-gv-camera.lock", O_CREAT | O_RDWR, 0666);
     if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_EX);
     serial_ = "PT" + std::to_string(::getpid());
+    Spawn();
+  }
+  ~FakeGvCamera() {
+    Kill();
+    if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+  }
+
+  /// Ends the camera process (a camera unplugged), or starts it again (plugged back in, same
+  /// serial number).
+  void Kill() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGCONT);
+      ::kill(pid_, SIGTERM);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+    }
+    pid_ = -1;
+  }
+  void Spawn() {
     std::string exe = ARV_FAKE_GV_CAMERA_EXE;
     std::vector<std::string> args = {exe, "-i", "127.0.0.1", "-s", serial_};
     std::vector<char*> argv;
@@ -49,15 +68,6 @@ class FakeGvCamera {
     posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
     if (posix_spawn(&pid_, exe.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&actions);
-  }
-  ~FakeGvCamera() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGCONT);
-      ::kill(pid_, SIGTERM);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-    if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
   }
 
   /// Device id as Aravis lists it.
@@ -178,6 +188,7 @@ TEST(AravisSource, ACameraThatStopsIsATimeoutNotAHang) {
   ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
   SourceOptions options;
   options.timeout_s = 0.5;
+  options.reconnect = false;  // the bare source (reconnection: the next test)
   auto source = OpenSource("aravis:Fake_1," + gv.id(), options);
   StereoFrame f;
   ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
@@ -195,8 +206,64 @@ TEST(AravisSource, ACameraThatStopsIsATimeoutNotAHang) {
   EXPECT_GE(waited, 0.5 - 1e-3);
   EXPECT_LT(waited, 1.5);
   EXPECT_NE(source->error().find("no complete frame within"), std::string::npos);
+  // The stall of one camera is seen in the pairing: Fake_1 keeps delivering, the GigE fake not.
+  EXPECT_NE(source->error().find("right camera " + gv.id() + " stalled"), std::string::npos)
+      << source->error();
   EXPECT_GE(source->stats().timeouts, 1);
+  EXPECT_GT(source->stats().unpaired_left, 0);
   ::kill(gv.pid(), SIGCONT);
+}
+
+TEST(AravisSource, ACameraUnpluggedAndPluggedBackIsReopenedWithBackoff) {
+  FakeGvCamera gv;
+  ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
+  SourceOptions options;
+  options.timeout_s = 0.5;
+  options.reconnect_initial_s = 0.2;
+  options.reconnect_max_s = 1.0;
+  auto source = OpenSource("aravis:Fake_1," + gv.id(), options);  // reconnect is the default
+  StereoFrame f;
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
+  const std::int64_t last_sequence = f.sequence;
+  gv.Kill();  // unplugged
+  // While it is away every call returns (no hang) with a timeout saying so.
+  int timeouts = 0;
+  bool said_lost = false, said_retry = false;
+  double longest_call_s = 0;
+  const auto away = std::chrono::steady_clock::now();
+  // Closing a vanished GigE camera takes Aravis several seconds (GVCP retries); the attempts
+  // follow it.
+  while (!said_retry && std::chrono::steady_clock::now() - away < std::chrono::seconds(30)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const SourceStatus status = source->Next(&f);
+    longest_call_s =
+        std::max(longest_call_s,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (status == SourceStatus::kFrame) continue;  // frames still in flight
+    EXPECT_EQ(status, SourceStatus::kTimeout) << source->error();
+    ++timeouts;
+    said_lost |= source->error().find("camera lost") != std::string::npos;
+    said_retry |= source->error().find("reopening failed") != std::string::npos;
+  }
+  EXPECT_GE(timeouts, 2);
+  EXPECT_TRUE(said_lost);
+  EXPECT_TRUE(said_retry);
+  // Each call returns within timeout_s (the inner source's wait, then the reconnecting wait).
+  EXPECT_LT(longest_call_s, 2 * options.timeout_s + 0.5)
+      << "a Next() call while the camera is away";
+  gv.Spawn();  // plugged back in
+  ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
+  SourceStatus status = SourceStatus::kTimeout;
+  const auto back = std::chrono::steady_clock::now();
+  while (status != SourceStatus::kFrame &&
+         std::chrono::steady_clock::now() - back < std::chrono::seconds(20)) {
+    status = source->Next(&f);
+  }
+  ASSERT_EQ(status, SourceStatus::kFrame) << source->error();
+  EXPECT_GT(f.sequence, last_sequence);  // numbering continues
+  for (int i = 0; i < 5; ++i) ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
+  EXPECT_EQ(source->stats().reconnects, 1);
+  EXPECT_GE(source->stats().timeouts, 2);
 }
 
 TEST(AravisSource, SoftwareTriggerPacesTheGigECamera) {

@@ -151,6 +151,22 @@ TEST(RecordingSource, ReplaysATakeFrameExact) {
   EXPECT_EQ(take.frames->rows.size(), 12u);
 }
 
+TEST(RecordingSource, LoopReplaysTheTakeWithContinuingFramesAndTimes) {
+  const fs::path dir = FreshDir("take_loop");
+  const auto written = WriteStereoTake(dir, 4, 10.0);
+  auto source = OpenSource("recording:" + dir.string() + "?realtime=0&loop=3");
+  StereoFrame f;
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_EQ(source->Next(&f), SourceStatus::kFrame) << source->error();
+    EXPECT_EQ(f.sequence, i);
+    EXPECT_NEAR(f.left_time_s, 0.1 * i, 1e-9);  // 4 frames at 10 fps, then the next lap
+    EXPECT_TRUE(SameImage(f.left, written[i % 4].left)) << "frame " << i;
+  }
+  EXPECT_EQ(source->Next(&f), SourceStatus::kEndOfStream);
+  EXPECT_EQ(source->stats().pairs, 12);
+  EXPECT_THROW(OpenSource("recording:" + dir.string() + "?loop=0"), SourceError);
+}
+
 TEST(RecordingSource, RealtimeReplayFollowsTheTimestamps) {
   const fs::path dir = FreshDir("take");
   WriteStereoTake(dir, 6, 20.0);  // 5 intervals of 50 ms
@@ -185,7 +201,7 @@ TEST(RecordingSource, CarriesTheTakesCalibration) {
   EXPECT_TRUE(source->calibration()->rectified);
 }
 
-TEST(RecordingSource, LeftRightSizeMismatchIsAnError) {
+TEST(RecordingSource, LeftRightSizeMismatchSkipsTheFrameNamingIt) {
   const fs::path dir = FreshDir("take");
   fs::create_directories(dir / "left");
   fs::create_directories(dir / "right");
@@ -196,20 +212,49 @@ TEST(RecordingSource, LeftRightSizeMismatchIsAnError) {
   dataset::WriteFrames(dir / "frames.csv", index);
   auto source = OpenSource("recording:" + dir.string() + "?realtime=0");
   StereoFrame f;
-  EXPECT_EQ(source->Next(&f), SourceStatus::kError);
+  EXPECT_EQ(source->Next(&f), SourceStatus::kEndOfStream);  // its only frame skipped
+  EXPECT_EQ(source->stats().skipped_frames, 1);
   EXPECT_NE(source->error().find("right/0.png"), std::string::npos) << source->error();
   EXPECT_NE(source->error().find("32x48"), std::string::npos) << source->error();
 }
 
-TEST(RecordingSource, MissingImageIsAnErrorNamingTheFile) {
-  const fs::path dir = FreshDir("take");
+TEST(RecordingSource, MissingOrCorruptFramesAreSkippedAndCounted) {
+  // Issue 9: a recording with missing or corrupt frames is replayed without them, each skip
+  // counted and its reason (naming the file) in error().
+  const fs::path dir = FreshDir("take_skips");
+  fs::create_directories(dir / "left");
+  fs::create_directories(dir / "right");
+  const cv::Mat image(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
   dataset::FrameIndex index;
-  index.rows.push_back({0, 0.0, "left/000000.png", "right/000000.png"});
+  for (int k = 0; k < 5; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06d.png", k);
+    index.rows.push_back({k, 0.1 * k, std::string("left/") + name, std::string("right/") + name});
+    if (k == 1) continue;  // frame 1: no images at all
+    ASSERT_TRUE(cv::imwrite((dir / "left" / name).string(), image));
+    if (k == 3) {  // frame 3: a truncated PNG on the right
+      std::ofstream(dir / "right" / name, std::ios::binary) << "\x89PNG\r\n";
+    } else {
+      ASSERT_TRUE(cv::imwrite((dir / "right" / name).string(), image));
+    }
+  }
   dataset::WriteFrames(dir / "frames.csv", index);
   auto source = OpenSource("recording:" + dir.string() + "?realtime=0");
   StereoFrame f;
-  EXPECT_EQ(source->Next(&f), SourceStatus::kError);
-  EXPECT_NE(source->error().find("left/000000.png"), std::string::npos) << source->error();
+  std::vector<std::int64_t> delivered;
+  std::vector<std::string> reasons;
+  SourceStatus status;
+  while ((status = source->Next(&f)) == SourceStatus::kFrame) {
+    delivered.push_back(f.sequence);
+    reasons.push_back(source->error());
+  }
+  EXPECT_EQ(status, SourceStatus::kEndOfStream);
+  EXPECT_EQ(delivered, (std::vector<std::int64_t>{0, 2, 4}));
+  EXPECT_EQ(source->stats().skipped_frames, 2);
+  EXPECT_EQ(source->stats().pairs, 3);
+  EXPECT_NE(reasons[1].find("left/000001.png"), std::string::npos) << reasons[1];
+  EXPECT_NE(reasons[2].find("right/000003.png"), std::string::npos) << reasons[2];
+  EXPECT_NE(source->stats().BriefReport().find("skipped=2"), std::string::npos);
 }
 
 TEST(RgbdSource, ReplaysColourAndDepth) {
