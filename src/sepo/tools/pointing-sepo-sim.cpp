@@ -3,6 +3,7 @@
 //
 //   pointing-sepo-sim --out DATASET [--scenario all|wall,table,floor,moved] [--subjects 9]
 //                     [--seed 1] [--fps 10] [--render] [--resolution 320x240] [--no-noise]
+//                     [--large-fraction 0.7]
 //
 // stdout: one JSON object {"summary": {...}}. stderr: logs. Exit code 2 on bad options.
 // (Until pointing-sim gets `--sepo`, which its owner adds; the library call is the same.)
@@ -40,7 +41,9 @@ int main(int argc, char** argv) {
         "resolution", po::value(&options.resolution)->default_value("320x240"),
         "320x240 or 640x480")("image-format",
                               po::value(&options.image_format)->default_value("png"), "png or jpg")(
-        "no-noise", po::bool_switch(&no_noise), "tracks.csv = truth");
+        "no-noise", po::bool_switch(&no_noise), "tracks.csv = truth")(
+        "large-fraction", po::value(&options.motion.large_fraction)->default_value(0.7),
+        "share of large (stretched-arm) gestures; the simulator's default 0.7");
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
     po::notify(vm);
@@ -50,6 +53,8 @@ int main(int argc, char** argv) {
     }
     if (out.empty()) throw std::invalid_argument("--out DATASET is required");
     if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
+    if (!(options.motion.large_fraction >= 0 && options.motion.large_fraction <= 1))
+      throw std::invalid_argument("--large-fraction must be in [0, 1]");
     options.seed = static_cast<std::uint64_t>(seed);
     options.noise = !no_noise;
     // "all" or a comma-separated list of scenarios.
