@@ -4,3 +4,6 @@ pointing_add_test(sepo_test SOURCES selection_test.cpp object_tracker_test.cpp
 pointing_add_test(sepo_e2e_test SOURCES moved_object_test.cpp
   LIBS pointing::sepo pointing::sim pointing::direction pointing::dataset ${OpenCV_LIBS}
   LABELS slow TIMEOUT 600)
+# SEPO's accuracy study (training/eval/sepo.h) on simulated takes with an oracle ray.
+pointing_add_test(sepo_eval_test SOURCES sepo_eval_test.cpp
+  LIBS pointing::eval pointing::sim pointing::sepo pointing::dataset)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -102,6 +103,10 @@ SepoReport EvaluateSepo(const dataset::Dataset& dataset, const EvalSummary& summ
       {"head_hand", EstimatorIndex("head_hand")},
       {"elbow_hand", EstimatorIndex("elbow_hand")},
       {"default", EstimatorIndex(options.default_estimator)}};
+  std::map<std::string, std::unique_ptr<direction::DirectionEstimator>> lines;
+  lines["head_hand"] = direction::MakeEstimator("head_hand", options.estimators);
+  lines["elbow_hand"] = direction::MakeEstimator("elbow_hand", options.estimators);
+  std::map<std::string, int> cascade_selections;
   std::map<std::pair<std::string, std::string>, const TakeRecord*> records;
   for (const auto& fold : summary.folds)
     for (const auto& r : fold.takes) records[{r.subject, r.take}] = &r;
@@ -134,38 +139,58 @@ SepoReport EvaluateSepo(const dataset::Dataset& dataset, const EvalSummary& summ
         }
       }
     }
-    sepo::SelectionStateMachine machine(sepo.selection);
-    std::set<std::int64_t> done;  // gestures already selected
+    // SEPO's protocol: the dominant hand points (meta.yml handedness, else the label's hand).
+    const dataset::Hand dominant = take.meta->handedness;
+    sepo::SelectionStateMachine machine(sepo.selection), cascade_machine(sepo.selection);
+    std::set<std::int64_t> done, done_cascade;  // gestures already selected
     // The label of the last gesture seen, so a confirmation just after the labelled hold still
     // belongs to its gesture.
     const dataset::LabelRow* last_gesture = nullptr;
     for (std::size_t i = 0; i < take.tracks.size(); ++i) {
       const auto& row = take.tracks[i];
       const auto f = frames.find(row.frame);
-      if (f == frames.end()) continue;
       const auto l = labels.find(row.frame);
-      if (l != labels.end() && l->second->gesture) last_gesture = l->second;
+      if (f == frames.end() || l == labels.end()) continue;
+      if (l->second->gesture) last_gesture = l->second;
+      const dataset::Hand hand = dominant != dataset::Hand::kNone ? dominant : l->second->hand;
       sepo::SelectionInput in;
       in.parts = direction::BodyParts::FromTrackRow(row);
+      in.pointing_hand = hand;
+      // The cascade's phase drives a second machine whose selections are only counted.
       in.phase = f->second->phase;
       in.pointing_hand = f->second->pointing_hand;
+      if (cascade_machine.Step(in).event == sepo::SelectionEvent::kSelectionConfirmed &&
+          last_gesture && last_gesture->gesture)
+        done_cascade.insert(*last_gesture->gesture);
+      in.phase = l->second->phase;
+      in.pointing_hand = hand;
       const sepo::SelectionResult r = machine.Step(in);
       if (r.event != sepo::SelectionEvent::kSelectionConfirmed || last_gesture == nullptr) continue;
       const dataset::LabelRow& label = *last_gesture;
       if (!label.target_point || !done.insert(*label.gesture).second) continue;
+      direction::DirectionInput input;
+      input.parts = in.parts;
+      input.pointing_hand = hand;
       for (const auto& [name, index] : estimators) {
         Selection s;
         s.subject = take.subject;
         s.target = label.target;
         s.target_point = *label.target_point;
-        if (index >= 0) {
-          if (const auto& ray = f->second->rays[index]) {
-            if (const auto hit = direction::FindHitPoint(grid, *ray, sepo.hit)) s.hit = hit->p;
-          }
+        // head_hand and elbow_hand with the dominant hand (SEPO's LHH, LEH); `default` as the
+        // runner computed it (its hand and mapped hand come from the cascade).
+        std::optional<direction::Ray> ray;
+        if (const auto e = lines.find(name); e != lines.end()) {
+          ray = e->second->Estimate(input);
+        } else if (index >= 0) {
+          ray = f->second->rays[index];
+        }
+        if (ray) {
+          if (const auto hit = direction::FindHitPoint(grid, *ray, sepo.hit)) s.hit = hit->p;
         }
         selected[scenario][name].push_back(s);
       }
     }
+    cascade_selections[scenario] += static_cast<int>(done_cascade.size());
   }
 
   // Object boxes by id (object ids with a size class are unique per SEPO scene).
@@ -238,11 +263,16 @@ SepoReport EvaluateSepo(const dataset::Dataset& dataset, const EvalSummary& summ
       for (const auto& s : selected[scenario][name]) sel.push_back(&s);
       overall[name].insert(overall[name].end(), sel.begin(), sel.end());
       report[scenario][name] = score(sel, gestures[scenario], object_gestures_by_size[scenario]);
+      report[scenario][name].cascade_selections = cascade_selections[scenario];
     }
   }
   if (!report.empty()) {
-    for (const auto& [name, sel] : overall)
+    int all_cascade = 0;
+    for (const auto& [scenario, n] : cascade_selections) all_cascade += n;
+    for (const auto& [name, sel] : overall) {
       report["overall"][name] = score(sel, all_gestures, all_by_size);
+      report["overall"][name].cascade_selections = all_cascade;
+    }
   }
   return report;
 }
@@ -264,6 +294,7 @@ nlohmann::json SepoToJson(const SepoReport& report) {
       e["hit_rate_by_size"] = sizes;
       e["gestures"] = f.gestures;
       e["selections"] = f.selections;
+      e["cascade_selections"] = f.cascade_selections;
       e["grid_hits"] = f.grid_hits;
       e["object_gestures"] = f.object_gestures;
       j[scenario][name] = e;

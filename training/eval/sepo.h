@@ -4,11 +4,13 @@
 // hit points around their mean, per subject and target) and the hit rate on household objects
 // per size class. docs/sepo.md documents the keys.
 //
-// Per take the runner's records (eval/metrics.h: the cascade's phase and pointing hand, one ray
-// per estimator and frame) drive SEPO's selection state machine (src/sepo) on the take's tracked
-// body: at each confirmation the estimator's ray is swept through the point cloud the camera
-// sees of the take's scene (direction::FindHitPoint), and the first confirmation of a gesture
-// is its selection. Points are in the camera frame, metres; the report gives centimetres.
+// Per take SEPO's selection state machine (src/sepo) runs on the take's tracked body with the
+// labelled phase and the dominant hand (SEPO's subjects point with it): at each confirmation the
+// estimator's ray is swept through the point cloud the camera sees of the take's scene
+// (direction::FindHitPoint), and the first confirmation of a gesture is its selection.
+// head_hand (LHH) and elbow_hand (LEH) are computed here with the dominant hand; `default` is
+// the runner's ray (eval/metrics.h records: its hand and mapped hand come from the cascade). Points
+// are in the camera frame, metres; the report gives centimetres.
 #pragma once
 
 #include <array>
@@ -41,9 +43,13 @@ struct SepoEvalOptions {
 
 /// SEPO's figures for one scenario and estimator; nullopt where there is no sample.
 struct SepoFigures {
-  int gestures = 0;    ///< labelled gestures
-  int selections = 0;  ///< gestures the state machine selected (confirmed while in Point_To)
-  int grid_hits = 0;   ///< grid-target selections whose ray met the cloud
+  int gestures = 0;  ///< labelled gestures
+  /// Gestures the state machine selected (confirmed while in the labelled Point_To).
+  int selections = 0;
+  /// Gestures it selects when the cascade's phase and hand drive it instead (pointing-robot's
+  /// case); the figures use the labelled phase, as SEPO's study measures pointing, not spotting.
+  int cascade_selections = 0;
+  int grid_hits = 0;                   ///< grid-target selections whose ray met the cloud
   std::optional<double> accuracy_cm;   ///< mean |hit - target| over grid targets
   std::optional<double> precision_cm;  ///< mean |hit - mean hit| per (subject, target), averaged
   std::optional<double> hit_rate;      ///< object gestures whose hit is on the object (0..1)
