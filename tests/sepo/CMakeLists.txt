@@ -1,4 +1,4 @@
-pointing_add_test(sepo_test SOURCES selection_test.cpp object_tracker_test.cpp
+pointing_add_test(sepo_test SOURCES selection_test.cpp object_tracker_test.cpp interface_test.cpp
   LIBS pointing::sepo pointing::direction pointing::dataset ${OpenCV_LIBS})
 # End to end on the rendered moved-object take (about 150 stereo frames rendered and matched).
 pointing_add_test(sepo_e2e_test SOURCES moved_object_test.cpp
