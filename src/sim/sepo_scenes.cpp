@@ -250,6 +250,24 @@ std::optional<SepoScenario> ParseSepoScenario(std::string_view name) {
   return std::nullopt;
 }
 
+std::vector<SepoScenario> ParseSepoScenarios(std::string_view list) {
+  if (list == "all")
+    return {SepoScenario::kWall, SepoScenario::kTable, SepoScenario::kFloor, SepoScenario::kMoved};
+  std::vector<SepoScenario> out;
+  while (!list.empty()) {
+    const std::size_t comma = list.find(',');
+    const std::string_view name = list.substr(0, comma);
+    const auto s = ParseSepoScenario(name);
+    if (!s)
+      throw std::invalid_argument("SEPO scenario '" + std::string(name) +
+                                  "' is not wall, table, floor or moved (or all)");
+    out.push_back(*s);
+    list = comma == std::string_view::npos ? std::string_view() : list.substr(comma + 1);
+  }
+  if (out.empty()) throw std::invalid_argument("no SEPO scenario given");
+  return out;
+}
+
 bool SepoSceneOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;

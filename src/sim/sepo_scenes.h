@@ -33,6 +33,10 @@ std::string_view ToString(SepoScenario scenario);
 /// "wall", "table", "floor", "moved"; nullopt otherwise.
 std::optional<SepoScenario> ParseSepoScenario(std::string_view name);
 
+/// "all" (wall, table, floor, moved) or a comma-separated list of scenario names.
+/// @throws std::invalid_argument naming an unknown name.
+std::vector<SepoScenario> ParseSepoScenarios(std::string_view list);
+
 struct SepoSceneOptions {
   int subjects = 9;        ///< SEPO: nine subjects
   std::uint64_t seed = 1;  ///< fixes the people, targets and gestures

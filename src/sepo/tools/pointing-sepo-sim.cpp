@@ -6,14 +6,13 @@
 //                     [--large-fraction 0.7]
 //
 // stdout: one JSON object {"summary": {...}}. stderr: logs. Exit code 2 on bad options.
-// (Until pointing-sim gets `--sepo`, which its owner adds; the library call is the same.)
+// pointing-sim --sepo does the same with pointing-sim's options (and its --subjects default 12).
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <boost/program_options.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "sim/sepo_scenes.h"
 
@@ -57,21 +56,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--large-fraction must be in [0, 1]");
     options.seed = static_cast<std::uint64_t>(seed);
     options.noise = !no_noise;
-    // "all" or a comma-separated list of scenarios.
-    std::vector<SepoScenario> scenarios;
-    if (scenario == "all") {
-      scenarios = {SepoScenario::kWall, SepoScenario::kTable, SepoScenario::kFloor,
-                   SepoScenario::kMoved};
-    } else {
-      std::stringstream list(scenario);
-      for (std::string name; std::getline(list, name, ',');) {
-        const auto s = pointing::sim::ParseSepoScenario(name);
-        if (!s)
-          throw std::invalid_argument("--scenario: '" + name +
-                                      "' is not wall, table, floor or moved (or all)");
-        scenarios.push_back(*s);
-      }
-    }
+    const std::vector<SepoScenario> scenarios = pointing::sim::ParseSepoScenarios(scenario);
     const auto summary = pointing::sim::WriteSepoDataset(out, scenarios, options);
     spdlog::info("{}", summary.BriefReport());
     nlohmann::ordered_json result;

@@ -16,6 +16,7 @@
 
 #include "dataset/io.h"
 #include "sim/check.h"
+#include "sim/sepo_scenes.h"
 #include "sim/simulator.h"
 
 namespace po = boost::program_options;
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   try {
     SimulatorOptions options;
-    std::string out, check_only, scenario = "none";
+    std::string out, check_only, scenario = "none", sepo;
     bool check = false, no_markers = false, no_noise = false, verbose = false;
     long long seed = 1;
     po::options_description desc("pointing-sim options");
@@ -58,6 +59,8 @@ int main(int argc, char** argv) {
         "image-format", po::value(&options.image_format)->default_value("png"), "png or jpg")(
         "check", po::bool_switch(&check), "score head-hand / shoulder-hand lines of the output")(
         "check-only", po::value(&check_only), "score an existing dataset and exit")(
+        "sepo", po::value(&sepo),
+        "SEPO's scenes instead (docs/sepo.md): all or a list of wall,table,floor,moved")(
         "verbose,v", po::bool_switch(&verbose), "debug logs");
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -90,6 +93,21 @@ int main(int argc, char** argv) {
     if (options.scenario != pointing::sim::Scenario::kNone && vm["take-prefix"].defaulted())
       options.take_prefix = scenario + "_";
     options.noise = !no_noise;
+    if (!sepo.empty()) {  // SEPO's set-ups (sim/sepo_scenes.h); same options as pointing-sepo-sim
+      pointing::sim::SepoSceneOptions sepo_options;
+      sepo_options.subjects = options.subjects;
+      sepo_options.seed = options.seed;
+      sepo_options.fps = options.fps;
+      sepo_options.resolution = options.resolution;
+      sepo_options.render = options.render;
+      sepo_options.image_format = options.image_format;
+      sepo_options.noise = options.noise;
+      sepo_options.tracking = options.tracking;
+      const auto summary = pointing::sim::WriteSepoDataset(
+          out, pointing::sim::ParseSepoScenarios(sepo), sepo_options);
+      std::cout << "{\"summary\":" << summary.ToJson() << "}" << std::endl;
+      return 0;
+    }
     const pointing::sim::Simulator simulator(options);
     const pointing::sim::SimulationSummary summary = simulator.Write(out);
     spdlog::info("{}", summary.BriefReport());
