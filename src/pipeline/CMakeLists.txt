@@ -21,6 +21,7 @@ target_link_libraries(pointing-recognize PRIVATE pointing::pipeline pointing::da
 if(TARGET pointing_track AND TARGET pointing_hmm)
   add_executable(pointing-robot tools/pointing-robot.cpp)
   target_link_libraries(pointing-robot PRIVATE pointing::pipeline pointing::track pointing::detect
+    pointing::sepo
     pointing::capture pointing::dataset pointing::common Boost::program_options spdlog::spdlog
     ${OpenCV_LIBS})
 endif()

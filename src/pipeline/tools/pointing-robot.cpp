@@ -26,6 +26,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "capture/calibration.h"
+#include "capture/depth.h"
 #include "capture/stereo_source.h"
 #include "common/check.h"
 #include "dataset/io.h"
@@ -35,6 +36,7 @@
 #include "pipeline/sinks.h"
 #include "pipeline/tools/camera_of.h"
 #include "pipeline/trace.h"
+#include "sepo/interface.h"
 #include "track/body_tracker.h"
 
 namespace fs = std::filesystem;
@@ -170,6 +172,9 @@ int Run(int argc, char** argv) {
     ("tracks", po::value<std::string>(),
      "write the tracker's rows as fed to the cascade (a tracks.csv) on exit")
     ("trace", po::value<std::string>(), "per-frame CSV trace of the recognizer (pipeline/trace.h)")
+    ("confirm", po::value<std::string>()->default_value("none"),
+     "none (the cascade's Point_To decides) | raise-other-hand (SEPO's confirmation and object "
+     "tracking: events selection_confirmed, tracking, tracking_lost; docs/sepo.md)")
     ("print-config", "print the effective recognizer options as YAML and exit")
     ("verbose,v", "debug logging");
   // clang-format on
@@ -245,6 +250,15 @@ int Run(int argc, char** argv) {
   std::unique_ptr<pipeline::TraceWriter> trace;
   if (vm.count("trace"))
     trace = std::make_unique<pipeline::TraceWriter>(vm["trace"].as<std::string>());
+  std::optional<sepo::SepoInterface> sepo_ui;  // --confirm raise-other-hand (docs/sepo.md)
+  if (const auto confirm = vm["confirm"].as<std::string>(); confirm == "raise-other-hand") {
+    // RGB-D frames carry depth images; the baseline is then only a placeholder.
+    sepo_ui.emplace(sepo::StereoGeometry{camera.focal_px, camera.cx, camera.cy,
+                                         camera.baseline_m > 0 ? camera.baseline_m : 1.0});
+  } else if (confirm != "none") {
+    throw std::invalid_argument("--confirm must be none or raise-other-hand, not " + confirm);
+  }
+  cv::Mat sepo_depth;
   spdlog::info("{} -> {} ({}x{}, f={:.0f} px, baseline {:.3f} m, {} objects, estimator {})",
                source->Describe(), sink->destination(), camera.width, camera.height,
                camera.focal_px, camera.baseline_m, scene.objects.size(), options.estimator);
@@ -299,6 +313,25 @@ int Run(int argc, char** argv) {
     if (keep_tracks) tracks.push_back(row);
     for (const auto& event : recognized.events)
       sink->Write(pipeline::ToJson(event, recognizer.X_robot_camera()));
+    if (sepo_ui) {
+      sepo::SepoFrame f;
+      f.frame = recognized.frame;
+      f.time_s = recognized.time_s;
+      f.body.parts = direction::BodyParts::FromTrackRow(row);
+      f.body.phase = recognized.estimate.phase;
+      f.body.pointing_hand = recognized.pointing_hand;
+      f.ray_camera = recognized.ray_camera;
+      if (left.type() == CV_8UC3) {  // CamShift needs colour; grey cameras select without it
+        f.images.left_bgr = left;
+        if (frame.rgbd()) {
+          capture::DepthMmToMetres(frame.depth_mm, &sepo_depth);
+          f.images.depth_m = sepo_depth;
+        } else if (right.type() == CV_8UC3) {
+          f.images.right_bgr = right;
+        }
+      }
+      for (const auto& e : sepo_ui->Step(f).events) sink->Write(sepo::ToJson(e));
+    }
     if (trace) trace->Write(recognized);
     frame_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
