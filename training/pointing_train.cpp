@@ -36,7 +36,7 @@ std::vector<std::string> SplitList(const std::string& s) {
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("pointing-train");
   spdlog::set_default_logger(logger);
-  std::string data_dir, out_dir, subjects, exclude, input;
+  std::string data_dir, out_dir, subjects, exclude, input, decision;
   pointing::training::TrainOptions options;
   po::options_description desc("pointing-train: train the cascade HMMs from a dataset");
   desc.add_options()("help,h", "show this help")(
@@ -56,7 +56,22 @@ int main(int argc, char** argv) {
       "stage-1 output stage 2 is trained on: state_mean (eq. 3, the paper) or posterior")(
       "all-windows",
       "train stage 2 on every window labelled by its last frame, not only whole segments")(
-      "no-progress", "do not draw the progress bar");
+      "decision",
+      po::value<std::string>(&decision)->default_value(
+          options.spotting.decision == pointing::hmm::SpottingDecision::kNetwork ? "network"
+                                                                                 : "window"),
+      "phase decision: window (eq. 6, the paper) or network (the three HMMs joined and filtered)")(
+      "emission-weight",
+      po::value<double>(&options.spotting.network.emission_weight)
+          ->default_value(options.spotting.network.emission_weight),
+      "network decision: weight of the per-frame emission log-densities")(
+      "max-windows",
+      po::value<int>(&options.max_windows_per_class)->default_value(options.max_windows_per_class),
+      "stage-2 training windows per class at most (0 = all)")(
+      "max-iterations",
+      po::value<int>(&options.spotting.max_iterations)
+          ->default_value(options.spotting.max_iterations),
+      "stage-2 Baum-Welch iterations at most")("no-progress", "do not draw the progress bar");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -71,6 +86,11 @@ int main(int argc, char** argv) {
       options.spotting.input = pointing::hmm::SpottingInput::kStateMean;
     } else {
       throw po::error("--stage2-input must be state_mean or posterior, not '" + input + "'");
+    }
+    if (decision == "network") {
+      options.spotting.decision = pointing::hmm::SpottingDecision::kNetwork;
+    } else if (decision != "window") {
+      throw po::error("--decision must be window or network, not '" + decision + "'");
     }
     if (vm.count("all-windows")) options.whole_windows_only = false;
     options.spotting.Validate();

@@ -260,6 +260,33 @@ Models Train(const dataset::Dataset& data, const TrainOptions& options, Training
     for (int c = 0; c < hmm::kPhaseCount; ++c)
       spotting.log_prior[c] = std::log(std::max(frames[c], 1.0) / std::max(total, 1.0));
   }
+  if (options.network_from_data) {
+    // Segment lengths and class switches of the training labels (the network decision).
+    std::array<double, hmm::kPhaseCount> seconds{}, segments{};
+    std::array<std::array<double, hmm::kPhaseCount>, hmm::kPhaseCount> switches{};
+    for (const auto* t : takes) {
+      const auto& labels = *t->labels;
+      if (t->tracks.size() < 2) continue;
+      const double period = (t->tracks.back().time_s - t->tracks.front().time_s) /
+                            static_cast<double>(t->tracks.size() - 1);
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        const int c = static_cast<int>(labels[i].phase);
+        seconds[c] += period;
+        const bool last = i + 1 == labels.size() || labels[i + 1].phase != labels[i].phase;
+        if (!last) continue;
+        segments[c] += 1.0;
+        if (i + 1 < labels.size()) switches[c][static_cast<int>(labels[i + 1].phase)] += 1.0;
+      }
+    }
+    for (int c = 0; c < hmm::kPhaseCount; ++c) {
+      if (segments[c] > 0) spotting.network.mean_segment_s[c] = seconds[c] / segments[c];
+      double row = 0.0;
+      for (int d = 0; d < hmm::kPhaseCount; ++d) row += d == c ? 0.0 : switches[c][d];
+      if (row <= 0) continue;
+      for (int d = 0; d < hmm::kPhaseCount; ++d)
+        spotting.network.switch_probability[c][d] = d == c ? 0.0 : switches[c][d] / row;
+    }
+  }
   auto stage2 = std::make_shared<const hmm::SpottingModel>(
       hmm::SpottingModel::Train(windows, spotting, &s.spotting));
   tick();

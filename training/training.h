@@ -32,9 +32,12 @@ struct TrainOptions {
   /// Set the spotting log prior to log(share of labelled frames per phase) of the training takes
   /// (a MAP decision); false keeps options.spotting.log_prior (zero: the paper's ML decision).
   bool class_prior_from_data = true;
+  /// Set the network decision's segment lengths and class switches (SpottingOptions::network)
+  /// from the training labels.
+  bool network_from_data = true;
   /// At most this many stage-2 windows per class (an even stride over all of them) keep
   /// Baum-Welch fast on big corpora; 0 = no limit.
-  int max_windows_per_class = 6000;
+  int max_windows_per_class = 2000;
   /// Subjects to use (empty = all) and to leave out.
   std::vector<std::string> subjects;
   std::vector<std::string> exclude_subjects;

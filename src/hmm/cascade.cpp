@@ -33,12 +33,15 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
               (stage2_ ? stage2_->options() : window).feature_dim() - 6),
       window_options_(stage2_ ? stage2_->options() : window) {
   window_options_.Validate();
+  if (stage2_ && stage2_->options().decision == SpottingDecision::kNetwork)
+    phase_filter_ = std::make_unique<PhaseFilter>(stage2_.get());
   POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");
 }
 
 void Cascade::Reset() {
   body_.Reset();
   filter_.Reset();
+  if (phase_filter_) phase_filter_->Reset();
   window_.Reset();
   last_ = CascadeOutput{};
   last_hand_time_s_.reset();
@@ -65,12 +68,14 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     if (last_hand_time_s_ && std::isfinite(frame.time_s) &&
         frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
       filter_.Reset();
+      if (phase_filter_) phase_filter_->Reset();
       window_.Reset();
     }
     return out;
   }
   if (last_hand_time_s_ && frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
     filter_.Reset();
+    if (phase_filter_) phase_filter_->Reset();
     window_.Reset();
     next_tick_s_.reset();
     last_step_.reset();
@@ -121,7 +126,8 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   out.window = window_.Window();
   if (out.window && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(*out.window);
-    out.phase = stage2_->Classify(*out.log_likelihoods);
+    out.phase = phase_filter_ ? phase_filter_->Update(out.window->col(out.window->cols() - 1))
+                              : stage2_->Classify(*out.log_likelihoods);
   } else if (!out.window) {
     out.phase = Phase::kNonGesture;
     out.log_likelihoods.reset();

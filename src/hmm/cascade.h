@@ -71,6 +71,7 @@ class Cascade {
   CascadeOptions options_;
   BodyEstimator body_;
   HemisphereFilter filter_;
+  std::unique_ptr<PhaseFilter> phase_filter_;  ///< SpottingDecision::kNetwork only
   FeatureWindow window_;
   SpottingOptions window_options_;
   CascadeOutput last_;

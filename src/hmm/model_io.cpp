@@ -363,6 +363,22 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
   e << YAML::Key << "window_s" << YAML::Value << o.window_s;
   e << YAML::Key << "window_frames" << YAML::Value << o.window_frames();
   e << YAML::Key << "covariance_floor" << YAML::Value << o.covariance_floor;
+  e << YAML::Key << "decision" << YAML::Value
+    << (o.decision == SpottingDecision::kNetwork ? "network" : "window");
+  e << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mean_segment_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double d : o.network.mean_segment_s) e << d;
+  e << YAML::EndSeq;
+  e << YAML::Key << "switch_probability" << YAML::Value << YAML::BeginSeq;
+  for (const auto& row : o.network.switch_probability) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double p : row) e << p;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "emission_weight" << YAML::Value << o.network.emission_weight;
+  e << YAML::Key << "switch_floor" << YAML::Value << o.network.switch_floor;
+  e << YAML::EndMap;
   e << YAML::Key << "classes" << YAML::Value << YAML::BeginMap;
   for (int c = 0; c < kPhaseCount; ++c) {
     e << YAML::Key << std::string(PhaseName(static_cast<Phase>(c))) << YAML::Value
@@ -400,6 +416,39 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   if (!(o.model_fps > 0)) r.Fail("model_fps", "expected > 0");
   if (!(o.window_s > 0)) r.Fail("window_s", "expected > 0");
   if (!(o.covariance_floor > 0)) r.Fail("covariance_floor", "expected > 0");
+  // decision and network are optional (files written before them decide by eq. 6).
+  if (root["decision"]) {
+    const std::string d = r.String(root["decision"], "decision");
+    if (d == "window") {
+      o.decision = SpottingDecision::kWindow;
+    } else if (d == "network") {
+      o.decision = SpottingDecision::kNetwork;
+    } else {
+      r.Fail("decision", "expected 'window' or 'network', found '" + d + "'");
+    }
+  }
+  if (root["network"]) {
+    const YAML::Node net = root["network"];
+    const Eigen::VectorXd mean =
+        r.Vector(r.Get(net, "mean_segment_s", "network"), "network.mean_segment_s", kPhaseCount);
+    const Eigen::MatrixXd sw = r.Matrix(r.Get(net, "switch_probability", "network"),
+                                        "network.switch_probability", kPhaseCount, kPhaseCount);
+    for (int c = 0; c < kPhaseCount; ++c) {
+      if (!(mean(c) > 0)) r.Fail("network.mean_segment_s", "expected durations > 0");
+      o.network.mean_segment_s[c] = mean(c);
+      for (int d = 0; d < kPhaseCount; ++d) o.network.switch_probability[c][d] = sw(c, d);
+      Eigen::VectorXd row = sw.row(c).transpose();
+      row(c) = 0.0;
+      r.Distribution(row, "network.switch_probability[" + std::to_string(c) + "]");
+    }
+    o.network.emission_weight =
+        r.Double(r.Get(net, "emission_weight", "network"), "network.emission_weight");
+    if (!(o.network.emission_weight > 0)) r.Fail("network.emission_weight", "expected > 0");
+    o.network.switch_floor =
+        r.Double(r.Get(net, "switch_floor", "network"), "network.switch_floor");
+    if (!(o.network.switch_floor >= 0 && o.network.switch_floor < 1))
+      r.Fail("network.switch_floor", "expected a value in [0, 1)");
+  }
   const int frames = r.Int(r.Get(root, "window_frames", ""), "window_frames");
   if (frames != o.window_frames())
     r.Fail("window_frames",

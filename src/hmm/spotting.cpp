@@ -36,6 +36,92 @@ void SpottingOptions::Validate() const {
   POINTING_CHECK(max_iterations >= 0, "SpottingOptions.max_iterations must be >= 0");
   for (double p : log_prior)
     POINTING_CHECK(std::isfinite(p), "SpottingOptions.log_prior must be finite");
+  for (int c = 0; c < kPhaseCount; ++c) {
+    POINTING_CHECK(network.mean_segment_s[c] > 0 && std::isfinite(network.mean_segment_s[c]),
+                   "SpottingOptions.network.mean_segment_s must be > 0");
+    double row = 0.0;
+    for (int d = 0; d < kPhaseCount; ++d) {
+      const double p = network.switch_probability[c][d];
+      POINTING_CHECK(p >= 0 && p <= 1,
+                     "SpottingOptions.network.switch_probability must be in [0, 1]");
+      row += d == c ? 0.0 : p;
+    }
+    POINTING_CHECK(
+        std::abs(row - 1.0) < 1e-6,
+        "SpottingOptions.network.switch_probability rows (off the diagonal) must sum to 1");
+  }
+  POINTING_CHECK(network.emission_weight > 0 && std::isfinite(network.emission_weight),
+                 "SpottingOptions.network.emission_weight must be > 0");
+  POINTING_CHECK(network.switch_floor >= 0 && network.switch_floor < 1,
+                 "SpottingOptions.network.switch_floor must be in [0, 1)");
+}
+
+PhaseFilter::PhaseFilter(const SpottingModel* model) : model_(model) {
+  POINTING_CHECK(model_ != nullptr, "PhaseFilter needs a spotting model");
+  const SpottingOptions& o = model_->options();
+  o.Validate();
+  states_per_class_ = model_->models()[0].states();
+  for (const Hmm& m : model_->models())
+    POINTING_CHECK(m.states() == states_per_class_, "PhaseFilter: the three HMMs need equal sizes");
+  const int s = states_per_class_;
+  const int n = kPhaseCount * s;
+  transition_ = Eigen::MatrixXd::Zero(n, n);
+  for (int c = 0; c < kPhaseCount; ++c) {
+    const double end =
+        std::min(0.9, 1.0 / std::max(1.0, o.network.mean_segment_s[c] * o.model_fps));
+    std::array<double, kPhaseCount> next{};
+    double total = 0.0;
+    for (int d = 0; d < kPhaseCount; ++d) {
+      next[d] = d == c ? 0.0 : o.network.switch_probability[c][d] + o.network.switch_floor;
+      total += next[d];
+    }
+    const Eigen::MatrixXd& a = model_->models()[c].transition();
+    for (int i = 0; i < s; ++i) {
+      transition_.block(c * s + i, c * s, 1, s) = (1.0 - end) * a.row(i);
+      for (int d = 0; d < kPhaseCount; ++d) transition_(c * s + i, d * s) += end * next[d] / total;
+    }
+  }
+  alpha_.resize(n);
+  predicted_.resize(n);
+  log_b_.resize(n);
+  Reset();
+}
+
+void PhaseFilter::Reset() {
+  alpha_.setZero();
+  alpha_(0) = 1.0;  // first state of non_gesture
+}
+
+Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
+                          std::array<double, kPhaseCount>* posterior) {
+  const SpottingOptions& o = model_->options();
+  POINTING_CHECK(column.size() == o.feature_dim() && column.allFinite(),
+                 "PhaseFilter::Update needs a finite column of feature_dim() rows");
+  const int s = states_per_class_;
+  for (int c = 0; c < kPhaseCount; ++c)
+    for (int i = 0; i < s; ++i)
+      log_b_(c * s + i) =
+          o.network.emission_weight * model_->models()[c].emissions()[i].LogDensity(column.data());
+  predicted_.noalias() = transition_.transpose() * alpha_;
+  const double m = log_b_.maxCoeff();
+  double total = 0.0;
+  for (Eigen::Index j = 0; j < alpha_.size(); ++j) {
+    alpha_(j) = predicted_(j) * std::exp(log_b_(j) - m);
+    total += alpha_(j);
+  }
+  if (!(total > 0) || !std::isfinite(total)) {
+    alpha_ = (log_b_.array() - m).exp();  // no mass where the frame is possible: restart
+    total = alpha_.sum();
+  }
+  alpha_ /= total;
+  std::array<double, kPhaseCount> p{};
+  int best = 0;
+  for (int c = 0; c < kPhaseCount; ++c) {
+    p[c] = alpha_.segment(c * s, s).sum();
+    if (p[c] > p[best]) best = c;
+  }
+  if (posterior) *posterior = p;
+  return static_cast<Phase>(best);
 }
 
 std::string SpottingTrainingSummary::BriefReport() const {

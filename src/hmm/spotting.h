@@ -33,6 +33,31 @@ enum class SpottingInput {
   kPosterior = 1,  ///< the forward-filtered, interpolated direction (`hmm_posterior`)
 };
 
+/// How the phase of a frame is decided from the three HMMs.
+enum class SpottingDecision {
+  /// Eq. 6: argmax over the classes of the window log-likelihood (the paper).
+  kWindow = 0,
+  /// The three HMMs joined into one network (class switches only between a class's states and
+  /// the first state of another, with the switch and dwell statistics of the training labels),
+  /// forward-filtered one model frame at a time; phase = the class holding most of the filtered
+  /// probability. No window lag, and the label grammar (move_to, then point_to) is used.
+  kNetwork = 1,
+};
+
+/// The class-switch statistics of the network decision, from the training labels.
+struct PhaseNetworkOptions {
+  /// Mean length of a labelled segment per class (index = Phase), seconds; > 0.
+  std::array<double, 3> mean_segment_s{2.0, 0.5, 1.0};
+  /// P(next class | the current segment ends), row = current class; diagonal 0, rows sum to 1.
+  std::array<std::array<double, 3>, 3> switch_probability{
+      {{0.0, 1.0, 0.0}, {0.1, 0.0, 0.9}, {1.0, 0.0, 0.0}}};
+  /// Per-frame emission log-densities are multiplied by this before filtering (a temperature:
+  /// < 1 makes the filter trust the switch statistics more than single frames).
+  double emission_weight = 0.5;
+  /// Floor added to every class switch (and renormalised), so an unseen switch is not impossible.
+  double switch_floor = 1e-3;
+};
+
 struct SpottingOptions {
   /// Stage-1 output the features are made from (a property of the trained model).
   SpottingInput input = SpottingInput::kStateMean;
@@ -44,7 +69,7 @@ struct SpottingOptions {
   /// Covariance floor, m^2 for positions and (m/s)^2 for velocities (1e-4 = 1 cm, 1 cm/s).
   double covariance_floor = 1e-4;
   double self_transition = 0.5;  ///< a_ii of the initial left-right model before Baum-Welch
-  int max_iterations = 50;       ///< Baum-Welch
+  int max_iterations = 20;       ///< Baum-Welch (20: LOSO within its time budget)
   double tolerance = 1e-5;       ///< Baum-Welch gain per frame, nats
   std::uint64_t seed = 1;        ///< k-means initialisation
   /// Per-class log prior added to the window log-likelihoods before the argmax (index = Phase).
@@ -53,6 +78,9 @@ struct SpottingOptions {
   std::array<double, 3> log_prior{0.0, 0.0, 0.0};
   /// Append the observed hand (3 rows) to the paper's 6 features; see the file comment.
   bool observed_hand = true;
+  /// kNetwork by default: PRR 0.747 -> 0.773 on the seed-1 corpus (docs/results.md).
+  SpottingDecision decision = SpottingDecision::kNetwork;
+  PhaseNetworkOptions network;  ///< used when decision == kNetwork
 
   /// Rows of a feature column: 6, or 9 with observed_hand.
   int feature_dim() const { return observed_hand ? 9 : 6; }
@@ -89,6 +117,34 @@ class SpottingModel {
  private:
   SpottingOptions options_;
   std::array<Hmm, kPhaseCount> models_;
+};
+
+/// The network decision (SpottingDecision::kNetwork): the three left-right HMMs' states joined
+/// into one HMM of 3 x states states and forward-filtered on the newest feature column of each
+/// model frame. Within a class the trained transitions hold; from every state of class c the
+/// segment ends with probability 1 / (mean_segment_s[c] * model_fps) (at most 0.9) and moves to
+/// the first state of class c' with switch_probability[c][c'].
+class PhaseFilter {
+ public:
+  /// `model` must outlive the filter. @throws std::invalid_argument on bad network options.
+  explicit PhaseFilter(const SpottingModel* model);
+  /// Back to the first state of non_gesture.
+  void Reset();
+  /// One model frame: `column` is the newest feature column (feature_dim rows, finite).
+  /// Returns the class of largest filtered probability; `posterior` gets the three class
+  /// probabilities when non-null.
+  Phase Update(const Eigen::Ref<const Eigen::VectorXd>& column,
+               std::array<double, kPhaseCount>* posterior = nullptr);
+  /// The joined transition matrix (rows sum to 1), for tests.
+  const Eigen::MatrixXd& transition() const { return transition_; }
+
+ private:
+  const SpottingModel* model_;
+  int states_per_class_ = 0;
+  Eigen::MatrixXd transition_;
+  Eigen::VectorXd alpha_;
+  Eigen::VectorXd predicted_;
+  Eigen::VectorXd log_b_;
 };
 
 /// Online resampler of the stage-1 hand onto the model's time grid. The window ends at the

@@ -122,6 +122,29 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   const auto b = s2.LogLikelihoods(windows[1][0]);
   for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
 
+  // The network decision and its statistics round-trip.
+  so.decision = SpottingDecision::kNetwork;
+  so.network.mean_segment_s = {2.5, 0.4, 1.2};
+  so.network.switch_probability = {{{0.0, 0.9, 0.1}, {0.2, 0.0, 0.8}, {0.95, 0.05, 0.0}}};
+  so.network.emission_weight = 0.7;
+  const SpottingModel sn = SpottingModel::Train(windows, so);
+  SaveSpottingModel(dir_ / "net.yml", sn);
+  const SpottingModel sn2 = LoadSpottingModel(dir_ / "net.yml");
+  EXPECT_EQ(sn2.options().decision, SpottingDecision::kNetwork);
+  EXPECT_EQ(sn2.options().network.mean_segment_s, so.network.mean_segment_s);
+  EXPECT_EQ(sn2.options().network.switch_probability, so.network.switch_probability);
+  EXPECT_EQ(sn2.options().network.emission_weight, 0.7);
+  // A switch row that does not sum to 1 names its key.
+  std::string net_text = ReadTextFile(dir_ / "net.yml");
+  net_text = std::regex_replace(net_text, std::regex("- \\[0\\.2[^\\]]*\\]"), "- [0.2, 0, 0.9]");
+  WriteFileAtomically(dir_ / "badnet.yml", net_text);
+  try {
+    LoadSpottingModel(dir_ / "badnet.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "network.switch_probability[1]");
+  }
+
   // A spotting file with a broken class names the class path.
   std::string text = ReadTextFile(dir_ / kSpottingFile);
   text = std::regex_replace(text, std::regex("move_to:"), "moveto:");

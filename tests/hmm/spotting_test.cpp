@@ -127,3 +127,90 @@ TEST(SpottingOptions, WindowIsDefinedInSeconds) {
 
 }  // namespace
 }  // namespace pointing::hmm
+
+namespace pointing::hmm {
+namespace {
+
+SpottingModel SeparableModel(SpottingDecision decision) {
+  std::mt19937_64 rng(8);
+  std::array<std::vector<Sequence>, kPhaseCount> train;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 80; ++i) train[c].push_back(SyntheticWindow(c, rng));
+  SpottingOptions o;
+  o.observed_hand = false;
+  o.decision = decision;
+  o.network.emission_weight = 1.0;
+  return SpottingModel::Train(train, o);
+}
+
+TEST(PhaseFilter, JoinedTransitionsKeepTheTopologyAndRowsSumToOne) {
+  const SpottingModel m = SeparableModel(SpottingDecision::kNetwork);
+  const PhaseFilter f(&m);
+  const Eigen::MatrixXd& a = f.transition();
+  ASSERT_EQ(a.rows(), 9);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(a.row(i).sum(), 1.0, 1e-12) << i;
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j) {
+      const bool same_class = i / 3 == j / 3;
+      // Left-right inside a class; only the first state of another class can be entered.
+      if (same_class && j < i) {
+        EXPECT_EQ(a(i, j), 0.0) << i << "," << j;
+      }
+      if (!same_class && j % 3 != 0) {
+        EXPECT_EQ(a(i, j), 0.0) << i << "," << j;
+      }
+      if (!same_class && j % 3 == 0) {
+        EXPECT_GT(a(i, j), 0.0) << i << "," << j;
+      }
+    }
+}
+
+TEST(PhaseFilter, EqualsTheForwardAlgorithmOnTheJoinedHmm) {
+  // Property: the online filter's class probabilities are the normalised forward variables of
+  // the joined 9-state HMM, summed per class.
+  const SpottingModel m = SeparableModel(SpottingDecision::kNetwork);
+  PhaseFilter f(&m);
+  std::vector<GaussianMixture> emissions;
+  for (const Hmm& h : m.models())
+    for (const auto& e : h.emissions()) emissions.push_back(e);
+  Eigen::VectorXd start = f.transition().row(0).transpose();  // one step from state 0
+  const Hmm joined(start, f.transition(), emissions);
+  std::mt19937_64 rng(3);
+  Sequence o(6, 12);
+  for (int t = 0; t < 12; ++t) o.col(t) = SyntheticWindow(t < 4 ? 0 : (t < 7 ? 1 : 2), rng).col(2);
+  const ForwardResult fw = joined.Forward(o);
+  for (int t = 0; t < 12; ++t) {
+    std::array<double, kPhaseCount> p{};
+    f.Update(o.col(t), &p);
+    const Eigen::VectorXd la = fw.log_alpha.col(t);
+    const Eigen::VectorXd alpha = (la.array() - la.maxCoeff()).exp();
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(p[c], alpha.segment(3 * c, 3).sum() / alpha.sum(), 1e-9) << t << " " << c;
+  }
+}
+
+TEST(PhaseFilter, FollowsNonGestureMoveToPointTo) {
+  const SpottingModel m = SeparableModel(SpottingDecision::kNetwork);
+  PhaseFilter f(&m);
+  std::mt19937_64 rng(4);
+  int correct = 0, total = 0;
+  for (int c : {0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 0, 0, 0, 0}) {
+    const Phase p = f.Update(SyntheticWindow(c, rng).col(2));
+    correct += p == static_cast<Phase>(c);
+    ++total;
+  }
+  EXPECT_GE(correct, total - 2);  // at most one frame of lag at each of the two switches
+  EXPECT_THROW(f.Update(Eigen::VectorXd::Constant(6, NAN)), std::invalid_argument);
+}
+
+TEST(SpottingOptions, NetworkRowsMustSumToOne) {
+  SpottingOptions o;
+  o.network.switch_probability[1] = {0.5, 0.0, 0.6};
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = SpottingOptions{};
+  o.network.mean_segment_s[2] = 0.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pointing::hmm

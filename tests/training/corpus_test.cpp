@@ -87,9 +87,10 @@ TEST_F(Corpus, PosteriorHmmBeatsTheHeadHandLineOnUnseenSubjects) {
 }
 
 // Issue 4 acceptance: the same simulated people at 10 and 30 frames/s give the same phase on
-// >= 98 % of frames. Measured with the shipped configuration: 84 % (the 30 frames/s corpus has
-// its own tracker noise, and today's phase decision flips on noise: held-out PRR is ~0.7).
-// Disabled until stage 2 is robust enough; run with --gtest_also_run_disabled_tests.
+// >= 98 % of frames. Measured with the shipped configuration: 84 % (window decision), 85.6 %
+// (network decision) (the 30 frames/s corpus has its own tracker noise, and today's phase decision
+// flips on noise: held-out PRR is ~0.7). Disabled until stage 2 is robust enough; run with
+// --gtest_also_run_disabled_tests.
 TEST_F(Corpus, DISABLED_SamePhaseAtTenAndThirtyFramesPerSecond) {
   long same = 0, total = 0;
   for (const auto& a : data10_->takes) {
