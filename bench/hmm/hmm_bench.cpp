@@ -41,6 +41,22 @@ void BM_SpottingDecision(benchmark::State& state) {
 }
 BENCHMARK(BM_SpottingDecision)->Unit(benchmark::kMicrosecond);
 
+// The network decision as the cascade runs it per model tick: the three window likelihoods
+// (still reported, Fig. 16) plus one PhaseFilter step on the newest column.
+void BM_SpottingNetworkDecision(benchmark::State& state) {
+  const SpottingModel model = LoadSpottingModel(kModels + kSpottingFile);
+  PhaseFilter filter(&model);
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> n(0.0, 0.1);
+  const Sequence window = Sequence::NullaryExpr(
+      model.options().feature_dim(), model.options().window_frames(), [&] { return n(rng); });
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(model.LogLikelihoods(window));
+    benchmark::DoNotOptimize(filter.Update(window.col(window.cols() - 1)));
+  }
+}
+BENCHMARK(BM_SpottingNetworkDecision)->Unit(benchmark::kMicrosecond);
+
 void BM_CascadeFrame(benchmark::State& state) {
   auto stage1 =
       std::make_shared<const HemisphereModel>(LoadHemisphereModel(kModels + kHemisphereFile));
