@@ -121,6 +121,7 @@ struct BodyTracker::Impl {
   Eigen::Vector2d face_px_at_detection = Eigen::Vector2d::Zero();
   double shoulder_half_width_m = 0.18;
   int frames_since_hand_detection = 0;
+  int frames_since_mask = 0;
   std::optional<double> last_time_s;
   cv::Mat gray;
   std::vector<cv::Rect> exclude;  ///< hand detection's excluded windows (reused)
@@ -326,7 +327,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Eigen::Vector2d shift = face_px - m.face_px_at_detection;
     detect::PersonRegion person;
     person.box = m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
-    person.mask = m.person_mask;
+    // The mask of the last full detection is stale once the person moved their arms (a hand
+    // hanging where the stretched arm was not); the gates below keep background skin out.
+    if (ro.use_person_mask) person.mask = m.person_mask;
     person.depth_m = face.z();
     m.exclude.clear();
     for (int i : {kLeft, kRight}) {
@@ -439,6 +442,30 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       used[best_blob] = 1;
       // A rejected blob is used up; the hand may still take another one next round.
       if (take(best_hand, blobs[best_blob])) wants[best_hand] = false;
+    }
+  };
+
+  // The tracked person's depth component again (coarse depth, persons), the candidate holding
+  // the tracked face; the face and skin model stay.
+  const auto refresh_person = [&]() {
+    cv::Mat coarse;
+    detect::StereoCamera coarse_camera;
+    m.depth.Coarse(&coarse, &coarse_camera);
+    const Eigen::Vector3d& face = m.parts[kHead].estimate;
+    const Eigen::Vector2d face_px = camera_.Project(face);
+    for (const auto& person :
+         detect::SegmentPersons(coarse, coarse_camera, camera_, options_.person)) {
+      if (!person.box.contains(
+              cv::Point(static_cast<int>(face_px.x()), static_cast<int>(face_px.y()))) ||
+          std::abs(person.depth_m - face.z()) > options_.redetection.person_gate_m) {
+        continue;
+      }
+      m.person_box = person.box;
+      m.person_mask = person.mask.clone();
+      m.person_depth_m = person.depth_m;
+      m.face_px_at_detection = face_px;
+      ++summary_.person_refreshes;
+      return;
     }
   };
 
@@ -637,6 +664,17 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     if (!m.parts[kHead].tracked) {
       full_detection();
     } else if (!m.parts[kLeft].tracked || !m.parts[kRight].tracked) {
+      // A hand lost for longer than its memory may be where the person's depth component of
+      // the last full detection was not (an arm stretched then, hanging now): the component is
+      // segmented again, every mask_refresh_frames frames at most.
+      const auto& ro = options_.redetection;
+      const bool forgotten =
+          (!m.parts[kLeft].tracked && m.parts[kLeft].frames_since_good > ro.memory_frames) ||
+          (!m.parts[kRight].tracked && m.parts[kRight].frames_since_good > ro.memory_frames);
+      if (forgotten && ++m.frames_since_mask >= ro.mask_refresh_frames) {
+        m.frames_since_mask = 0;
+        refresh_person();
+      }
       if (++m.frames_since_hand_detection >= options_.hand_redetect_interval) detect_hands();
     }
   }

@@ -115,6 +115,12 @@ struct HandRedetectionOptions {
   /// within person_gate_m + frames x person_gate_growth_m of where it was (horizontal distance
   /// from the candidate's box and depth difference), metres; a person who walked out of the view
   /// is not replaced by the furniture behind.
+  /// Restrict hand detection to the person's depth component (paper: skin pixels "in the human
+  /// region"), from the last full detection or refreshed: while a hand has been lost longer than
+  /// memory_frames the component is segmented again every mask_refresh_frames frames (coarse
+  /// depth and persons, ~4 ms).
+  bool use_person_mask = true;
+  int mask_refresh_frames = 5;
   int person_memory_frames = 30;
   double person_gate_m = 0.6;
   double person_gate_growth_m = 0.1;
@@ -183,6 +189,7 @@ struct BodyTrackerSummary {
   std::int64_t face_fallback = 0;        ///< Algorithm 1's N = 0 rule
   std::int64_t failures = 0;             ///< parts given up by the similarity check
   std::int64_t rejected_detections = 0;  ///< hand blobs whose centre scored below min_confidence
+  std::int64_t person_refreshes = 0;     ///< person components segmented again for a lost hand
   std::int64_t removed_particles = 0;    ///< by repulsion
   std::array<std::int64_t, 3> observed_frames{};  ///< head, left hand, right hand
   std::string BriefReport() const;

@@ -93,4 +93,15 @@ TEST(SkinModel, HistogramIsADistribution) {
 }
 
 }  // namespace
+// Chai and Ngan's box: BGR (120, 150, 200) has Y 161.5, Cr 155.4, Cb 104.6 (ITU-R BT.601, as
+// cv::COLOR_BGR2YCrCb), inside Cr [133, 173] x Cb [77, 127]; grey has Cr = Cb = 128, outside.
+TEST(GenericSkinShare, CountsThePixelsInTheChaiNganBox) {
+  cv::Mat image(10, 20, CV_8UC3, cv::Scalar(128, 128, 128));
+  image(cv::Rect(0, 0, 10, 10)).setTo(cv::Scalar(120, 150, 200));
+  EXPECT_DOUBLE_EQ(GenericSkinShare(image, cv::Rect(0, 0, 20, 10)), 0.5);
+  EXPECT_DOUBLE_EQ(GenericSkinShare(image, cv::Rect(0, 0, 10, 10)), 1.0);
+  EXPECT_DOUBLE_EQ(GenericSkinShare(image, cv::Rect(10, 0, 10, 10)), 0.0);
+  EXPECT_DOUBLE_EQ(GenericSkinShare(image, cv::Rect(100, 100, 5, 5)), 0.0);  // off the image
+}
+
 }  // namespace pointing::detect

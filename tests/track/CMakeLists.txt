@@ -1,3 +1,14 @@
 pointing_add_test(track_test
   SOURCES particle_filter_test.cpp body_tracker_test.cpp
   LIBS pointing::track pointing::detect pointing::dataset ${OpenCV_LIBS})
+# Issue 5 acceptance on takes rendered in memory by src/sim (640x480). Slow: renders and tracks
+# about 450 frames.
+pointing_add_test(track_rendered_test
+  SOURCES rendered_take_test.cpp
+  LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
+  LABELS slow TIMEOUT 900)
+# Crossing hands and a hand leaving the view (fault takes): do not pass yet, label pending.
+pointing_add_test(track_fault_test
+  SOURCES rendered_fault_test.cpp
+  LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
+  LABELS pending TIMEOUT 900)

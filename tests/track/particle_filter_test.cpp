@@ -98,12 +98,35 @@ TEST(ParticleFilter3D, DriftFollowsConstantVelocity) {
   EXPECT_LT((filter.Predicted() - Eigen::Vector3d(0.10, 0, 2)).norm(), 1e-12);
 }
 
+TEST(ParticleFilter3D, ConstantVelocityShareMovesThatShareByTheWholeVelocity) {
+  ParticleFilterOptions options;
+  options.diffusion_sigma_m = 0.0;
+  options.velocity_gain = 0.0;
+  options.constant_velocity_share = 0.5;
+  ParticleFilter3D filter(options);
+  filter.Initialize({0, 0, 2}, 0.0, 0.0);
+  filter.Resample({0.1, 0, 2});  // moved 10 cm in x
+  filter.Predict();
+  int moving = 0, stopped = 0;
+  for (const auto& p : filter.particles()) {
+    moving += (p - Eigen::Vector3d(0.1, 0, 2)).norm() < 1e-12;
+    stopped += (p - Eigen::Vector3d(0, 0, 2)).norm() < 1e-12;
+  }
+  EXPECT_EQ(moving, options.num_particles / 2);
+  EXPECT_EQ(stopped, options.num_particles - options.num_particles / 2);
+  // Predicted: the last estimate plus the mean drift (half the velocity).
+  EXPECT_LT((filter.Predicted() - Eigen::Vector3d(0.15, 0, 2)).norm(), 1e-12);
+}
+
 TEST(ParticleFilterOptions, InvalidOptionsThrow) {
   ParticleFilterOptions options;
   options.num_particles = 1;
   EXPECT_THROW(ParticleFilter3D{options}, std::invalid_argument);
   options = {};
   options.velocity_gain = 2.0;
+  EXPECT_THROW(ParticleFilter3D{options}, std::invalid_argument);
+  options = {};
+  options.constant_velocity_share = -0.1;
   EXPECT_THROW(ParticleFilter3D{options}, std::invalid_argument);
 }
 

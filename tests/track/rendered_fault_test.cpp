@@ -1,0 +1,90 @@
+// Issue 5 acceptance on the simulator's fault takes rendered in memory at 640x480: no left/right
+// swap where the hands cross in front of the body (--scenario crossing), recovery within 10 frames
+// after a hand leaves the view and comes back (--scenario leave_view). Label pending: neither
+// passes yet (docs/tracking.md has the measured figures); run with `ctest -L pending`.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "rendered_take.h"
+
+namespace pointing::track {
+namespace {
+
+using testing::InView;
+using testing::Median;
+using testing::Part;
+using testing::Track;
+using testing::TrackedTake;
+using testing::Truth;
+
+// Where the hands cross in front of the body an observed hand is never the other one: while the
+// true hands are more than 0.2 m apart, an estimate nearer the other hand's truth (by 0.1 m) is a
+// swap.
+TEST(RenderedTakes, CrossingHandsDoNotSwap) {
+  const TrackedTake t = Track(sim::Scenario::kCrossing, 1, 0, 2);
+  int crossing_frames = 0, swaps = 0, checked = 0;
+  for (std::size_t k = 0; k < t.states.size(); ++k) {
+    const dataset::TrackRow& truth = t.take.truth[k];
+    bool crossing = false;
+    for (const auto& f : t.take.script.faults) {
+      crossing |= f.kind == "crossing" && truth.time_s >= f.start_s && truth.time_s <= f.end_s;
+    }
+    crossing_frames += crossing;
+    if (!truth.left_hand || !truth.right_hand) continue;
+    if ((*truth.left_hand - *truth.right_hand).norm() < 0.2) continue;
+    for (int i : {1, 2}) {
+      const PartState& part = Part(t.states[k], i);
+      if (!part.observed()) continue;
+      ++checked;
+      const double own = (part.p_camera - *Truth(truth, i)).norm();
+      const double other = (part.p_camera - *Truth(truth, 3 - i)).norm();
+      if (other + 0.1 < own) {
+        ++swaps;
+        std::printf("swap: frame %zu hand %d own %.2f other %.2f\n", k, i, own, other);
+      }
+    }
+  }
+  std::printf("%zu frames, %d in crossing episodes, %d hand estimates checked, %d swaps\n",
+              t.states.size(), crossing_frames, checked, swaps);
+  ASSERT_GT(crossing_frames, 10);
+  EXPECT_GT(checked, static_cast<int>(t.states.size()));  // both hands observed most of the time
+  EXPECT_EQ(swaps, 0);
+}
+
+// A hand stretched out of the view (hand_out_of_view episodes) is tracked again, within 8 cm,
+// at most 10 frames after it is back in the image.
+TEST(RenderedTakes, HandRecoversWithinTenFramesAfterLeavingTheView) {
+  const TrackedTake t = Track(sim::Scenario::kLeaveView, 1, 0, 2);
+  int episodes = 0;
+  for (const auto& f : t.take.script.faults) {
+    if (f.kind != "hand_out_of_view") continue;
+    // The hand that left: out of the image in the middle of the episode.
+    std::size_t mid = 0;
+    while (mid + 1 < t.states.size() && t.take.truth[mid].time_s < 0.5 * (f.start_s + f.end_s))
+      ++mid;
+    for (int i : {1, 2}) {
+      if (InView(t.camera, Truth(t.take.truth[mid], i), 0)) continue;
+      ++episodes;
+      // Back: the first frame after mid with the hand well inside the image.
+      std::size_t back = mid;
+      while (back < t.states.size() && !InView(t.camera, Truth(t.take.truth[back], i), 20)) ++back;
+      ASSERT_LT(back, t.states.size()) << "the hand never comes back";
+      std::size_t recovered = back;
+      while (recovered < t.states.size()) {
+        const PartState& part = Part(t.states[recovered], i);
+        const auto& truth = Truth(t.take.truth[recovered], i);
+        if (part.observed() && truth && (part.p_camera - *truth).norm() < 0.08) break;
+        ++recovered;
+      }
+      std::printf("hand %d out at frame %zu, back at %zu, recovered at %zu\n", i, mid, back,
+                  recovered);
+      EXPECT_LE(recovered - back, 10u) << "hand " << i << " back at frame " << back;
+    }
+  }
+  EXPECT_GE(episodes, 1);
+}
+
+}  // namespace
+}  // namespace pointing::track
