@@ -214,7 +214,8 @@ void ResolveTask(const Ray& ray, const dataset::Scene& scene, const TaskOptions&
   std::string why;
   POINTING_CHECK(options.IsValid(&why), "TaskOptions: " + why);
   TaskResolution& out = *resolution;
-  out.candidates.clear();  // keeps its capacity
+  out.candidates.clear();                        // keeps its capacity
+  out.candidates.reserve(scene.objects.size());  // so it grows once, not when more candidates come
   out.confidence = 0.0;
   out.cursor.reset();
   out.direction_camera = ray.direction;

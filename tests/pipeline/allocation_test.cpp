@@ -141,7 +141,13 @@ void Print(const char* name, const StageCount& s, int frames) {
   for (const auto& [site, n] : merged) std::cout << "  " << n << "  " << site << "\n";
 }
 
-TEST(SteadyState, NoHeapAllocationPerFrameByTheProjectsCode) {
+#ifdef POINTING_ALLOCATION_WHOLE_CHAIN
+#define POINTING_ALLOCATION_TEST_NAME NoHeapAllocationPerFrameInAnyStage
+#else
+#define POINTING_ALLOCATION_TEST_NAME NoHeapAllocationPerFrameByDirectionAndPipeline
+#endif
+
+TEST(SteadyState, POINTING_ALLOCATION_TEST_NAME) {
   cv::setNumThreads(1);
   sim::SimulatorOptions o;
   o.subjects = 1;
