@@ -19,7 +19,7 @@ using testing::TrackedTake;
 using testing::Truth;
 
 // Issue 5: face median <= 5 cm, hands median <= 8 cm on rendered 640x480 takes at 2-3.5 m.
-// Subjects 2 and 5 of the seed-1 corpus (heights 1.54 and 1.69 m, left- and right-handed).
+// Subjects s03 and s06 of the seed-1 corpus (indexes 2 and 5).
 TEST(RenderedTakes, MediansMeetTheAcceptanceAt640) {
   for (int subject : {2, 5}) {
     const TrackedTake t = Track(sim::Scenario::kNone, 12, subject, 1);
