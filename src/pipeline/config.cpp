@@ -45,6 +45,9 @@ class Reader {
            bool allow_unknown = false) const {
     if (!node.IsMap()) Fail(prefix.empty() ? "(root)" : prefix, "expected a mapping");
     for (const auto& kv : node) {
+      // A mapping or list as a key (`{{}}`) has no string value (found by fuzz_config).
+      if (!kv.first.IsScalar())
+        Fail(prefix.empty() ? "(root)" : prefix, "expected plain key names, got a complex key");
       const std::string key = kv.first.as<std::string>();
       const std::string full = prefix.empty() ? key : prefix + "." + key;
       const auto it = handlers.find(key);
