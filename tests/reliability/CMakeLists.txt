@@ -1,8 +1,11 @@
 # Reliability tests (issue 9). Added from tests/sim/CMakeLists.txt until tests/CMakeLists.txt lists
 # `reliability`; the guard keeps the two from adding it twice.
-if(TARGET reliability_runtime_test)
+if(TARGET reliability_parser_test)
   return()
 endif()
+# Crashes the fuzzers found, as regressions (fast; also in the sanitizer run).
+pointing_add_test(reliability_parser_test SOURCES parser_regression_test.cpp
+  LIBS pointing::pipeline pointing::hmm pointing::common)
 # Runtime faults: pointing-robot over rendered fault takes (rendering and tracking about 2,000
 # frames: label slow, not in the sanitizer run). leave_view is `pending`: after the person walks
 # back into view the tracker takes more than 3 s, or never, to find one hand again

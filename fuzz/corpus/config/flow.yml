@@ -1,0 +1,2 @@
+estimator: head_hand
+events: {stable_frames: 2}

@@ -1,0 +1,25 @@
+// The fuzz input as a file (the parsers read paths): one temporary file per process, rewritten
+// for every input.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace pointing::fuzz {
+
+inline const std::filesystem::path& WriteInput(const std::uint8_t* data, std::size_t size,
+                                               const char* tag) {
+  static const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("pointing_fuzz_" + std::string(tag) + "_" + std::to_string(::getpid()) + ".yml");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path;
+}
+
+}  // namespace pointing::fuzz
