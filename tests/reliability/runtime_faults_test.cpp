@@ -178,17 +178,12 @@ TEST_P(RuntimeFaults, NoCrashWellFormedEventsAndTrackingComesBack) {
   }
 }
 
-#ifdef POINTING_PENDING_SCENARIOS
-// Fails today: after walking back into view one hand is not found again within 3 s (or at all).
-INSTANTIATE_TEST_SUITE_P(Pending, RuntimeFaults, ::testing::Values(sim::Scenario::kLeaveView),
-                         [](const auto& info) { return std::string(sim::ToString(info.param)); });
-#else
 INSTANTIATE_TEST_SUITE_P(Scenarios, RuntimeFaults,
-                         ::testing::Values(sim::Scenario::kCrossing, sim::Scenario::kTwoPeople,
-                                           sim::Scenario::kNoPerson, sim::Scenario::kFaceCovered,
+                         ::testing::Values(sim::Scenario::kCrossing, sim::Scenario::kLeaveView,
+                                           sim::Scenario::kTwoPeople, sim::Scenario::kNoPerson,
+                                           sim::Scenario::kFaceCovered,
                                            sim::Scenario::kDepthMissing),
                          [](const auto& info) { return std::string(sim::ToString(info.param)); });
-#endif
 
 }  // namespace
 }  // namespace pointing
