@@ -1,11 +1,13 @@
 #include "capture/calibration.h"
 
+#include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <opencv2/core/persistence.hpp>
 #include <stdexcept>
+#include <string>
 
 #include "common/check.h"
 
@@ -23,6 +25,26 @@ cv::FileStorage OpenForRead(const std::filesystem::path& yml) {
     if (text.find('\0') != std::string::npos) {
       throw FileError(yml.string(), "", "binary data (a NUL byte) in a YAML file");
     }
+    // It also hangs on some malformed structures (e.g. "%YAML:1.\n---L:0\n- -- \n", found by
+    // fuzzing): the text must first parse as a YAML map with yaml-cpp. OpenCV's "%YAML:1.0"
+    // header line is not YAML 1.2 and is left out of that check.
+    std::string body = text;
+    int header_lines = 0;
+    if (body.rfind("%YAML", 0) == 0) {
+      const std::size_t nl = body.find('\n');
+      body = nl == std::string::npos ? std::string() : body.substr(nl + 1);
+      header_lines = 1;
+    }
+    YAML::Node root;
+    try {
+      root = YAML::Load(body);
+    } catch (const YAML::Exception& e) {
+      throw FileError(yml.string(),
+                      "line " + std::to_string(e.mark.line + 1 + header_lines) + ", column " +
+                          std::to_string(e.mark.column + 1),
+                      "invalid YAML: " + e.msg);
+    }
+    if (!root.IsMap()) throw FileError(yml.string(), "", "expected a YAML map of calibration keys");
   }
   try {
     cv::FileStorage fs(yml.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);

@@ -174,5 +174,13 @@ TEST(CalibrationFile, NulByteIsAFileErrorNotAHang) {
   ExpectFileError([&] { LoadCalibration(f); }, "nul.yml", "NUL");
 }
 
+TEST(CalibrationFile, StructureThatHangsOpenCvIsAFileErrorNotAHang) {
+  // Found by fuzz_calibration (fuzz/corpus/calibration/hang-b20409ac.yml, minimised): OpenCV
+  // 4.6's YAML parser never returns on it.
+  const fs::path f = TempFile("hang.yml");
+  std::ofstream(f, std::ios::binary) << "%YAML:1.\n---L:0\n- -- \n";
+  ExpectFileError([&] { LoadCalibration(f); }, "hang.yml", "YAML");
+}
+
 }  // namespace
 }  // namespace pointing::capture

@@ -1,8 +1,4 @@
-# Reliability tests (issue 9). Added from tests/sim/CMakeLists.txt until tests/CMakeLists.txt lists
-# `reliability`; the guard keeps the two from adding it twice.
-if(TARGET reliability_parser_test)
-  return()
-endif()
+# Reliability tests (issue 9).
 # Crashes the fuzzers found, as regressions (fast; also in the sanitizer run).
 pointing_add_test(reliability_parser_test SOURCES parser_regression_test.cpp
   LIBS pointing::pipeline pointing::hmm pointing::common)

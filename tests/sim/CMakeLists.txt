@@ -3,8 +3,3 @@ pointing_add_test(sim_test SOURCES simulator_test.cpp renderer_test.cpp scenario
 # The 12-subject corpus (about 110,000 frames): skipped in the sanitizer run.
 pointing_add_test(sim_corpus_test SOURCES corpus_test.cpp
   LIBS pointing::sim pointing::dataset LABELS slow)
-# tests/reliability is not yet in tests/CMakeLists.txt's module list (owned by the lead): add it
-# from here; its own guard makes this a no-op once the list has it.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../reliability/CMakeLists.txt)
-  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../reliability ${CMAKE_CURRENT_BINARY_DIR}/reliability)
-endif()
