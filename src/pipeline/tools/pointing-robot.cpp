@@ -276,7 +276,11 @@ int Run(int argc, char** argv) {
   const std::int64_t max_frames = vm["frames"].as<std::int64_t>();
   capture::StereoFrame frame;
   cv::Mat left, right, canvas;
+  // Processing times of the last kFrameTimes frames (a ring, allocated once): the summary's
+  // quantiles cover them, and memory stays flat on runs of any length (scripts/soak.sh).
+  constexpr std::size_t kFrameTimes = 8192;
   std::vector<double> frame_ms;
+  frame_ms.reserve(kFrameTimes);
   const bool keep_tracks = vm.count("tracks") > 0;
   std::vector<dataset::TrackRow> tracks;
   std::int64_t frames = 0, timeouts = 0;
@@ -333,8 +337,13 @@ int Run(int argc, char** argv) {
       for (const auto& e : sepo_ui->Step(f).events) sink->Write(sepo::ToJson(e));
     }
     if (trace) trace->Write(recognized);
-    frame_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (frame_ms.size() < kFrameTimes) {
+      frame_ms.push_back(ms);
+    } else {
+      frame_ms[static_cast<std::size_t>(frames) % kFrameTimes] = ms;
+    }
     ++frames;
 
     if (show || !overlay_path.empty()) {
