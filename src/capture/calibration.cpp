@@ -15,78 +15,78 @@ namespace pointing::capture {
 
 namespace {
 
-cv::FileStorage OpenForRead(const std::filesystem::path& yml) {
+// Reads with yaml-cpp, not OpenCV's FileStorage: OpenCV 4.6's YAML parser hangs on a NUL byte and
+// on several malformed structures (found by fuzzing; e.g. "%YAML:1.\n---L:0\n- -- \n"). The files
+// are still written by OpenCV (SaveCalibration); its "%YAML:1.0" header line is not YAML 1.2 and
+// is skipped, its !!opencv-matrix maps are read as plain maps.
+YAML::Node OpenForRead(const std::filesystem::path& yml) {
   if (!std::filesystem::exists(yml)) throw FileError(yml.string(), "", "file not found");
-  {
-    // OpenCV 4.6's YAML parser loops forever on a NUL byte (found by fuzzing): a text file has
-    // none.
-    std::ifstream in(yml, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.find('\0') != std::string::npos) {
-      throw FileError(yml.string(), "", "binary data (a NUL byte) in a YAML file");
-    }
-    // It also hangs on some malformed structures (e.g. "%YAML:1.\n---L:0\n- -- \n", found by
-    // fuzzing): the text must first parse as a YAML map with yaml-cpp. OpenCV's "%YAML:1.0"
-    // header line is not YAML 1.2 and is left out of that check.
-    std::string body = text;
-    int header_lines = 0;
-    if (body.rfind("%YAML", 0) == 0) {
-      const std::size_t nl = body.find('\n');
-      body = nl == std::string::npos ? std::string() : body.substr(nl + 1);
-      header_lines = 1;
-    }
-    YAML::Node root;
-    try {
-      root = YAML::Load(body);
-    } catch (const YAML::Exception& e) {
-      throw FileError(yml.string(),
-                      "line " + std::to_string(e.mark.line + 1 + header_lines) + ", column " +
-                          std::to_string(e.mark.column + 1),
-                      "invalid YAML: " + e.msg);
-    }
-    if (!root.IsMap()) throw FileError(yml.string(), "", "expected a YAML map of calibration keys");
+  std::ifstream in(yml, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.find('\0') != std::string::npos) {
+    throw FileError(yml.string(), "", "binary data (a NUL byte) in a YAML file");
   }
+  int header_lines = 0;
+  if (text.rfind("%YAML", 0) == 0) {
+    const std::size_t nl = text.find('\n');
+    text = nl == std::string::npos ? std::string() : text.substr(nl + 1);
+    header_lines = 1;
+  }
+  YAML::Node root;
   try {
-    cv::FileStorage fs(yml.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened())
-      throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML");
-    return fs;
-  } catch (const cv::Exception& e) {
-    throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML: " + e.msg);
-  } catch (const std::length_error&) {
-    // OpenCV 4.6's YAML parser throws this on an empty key (": d"), found by fuzzing.
-    throw FileError(yml.string(), "", "cannot parse as OpenCV FileStorage YAML (malformed key)");
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw FileError(yml.string(),
+                    "line " + std::to_string(e.mark.line + 1 + header_lines) + ", column " +
+                        std::to_string(e.mark.column + 1),
+                    "invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw FileError(yml.string(), "", "expected a YAML map of calibration keys");
+  return root;
+}
+
+YAML::Node Key(const YAML::Node& root, const std::string& file, const std::string& key) {
+  const YAML::Node node = root[key];
+  if (!node || node.IsNull()) throw FileError(file, "key '" + key + "'", "missing");
+  return node;
+}
+
+int AsInt(const YAML::Node& node, const std::string& file, const std::string& key,
+          const std::string& expected) {
+  try {
+    if (!node.IsScalar()) throw FileError(file, "key '" + key + "'", expected);
+    return node.as<int>();
+  } catch (const YAML::Exception&) {
+    throw FileError(file, "key '" + key + "'", expected);
   }
 }
 
-cv::Mat ReadMat(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) throw FileError(file, "key '" + key + "'", "missing");
-  // Check the declared shape before OpenCV allocates it: an absurd rows/cols must not allocate.
-  if (!node.isMap()) throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
-  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
-  if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(rows) > 16 ||
-      static_cast<int>(cols) < 1 || static_cast<int>(cols) > 16) {
-    throw FileError(file, "key '" + key + "'",
-                    "expected an opencv-matrix with 1..16 rows and cols");
-  }
-  if (!data.isSeq() ||
-      data.size() != static_cast<std::size_t>(static_cast<int>(rows) * static_cast<int>(cols))) {
+cv::Mat ReadMat(const YAML::Node& root, const std::string& file, const std::string& key) {
+  const YAML::Node node = Key(root, file, key);
+  if (!node.IsMap()) throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
+  const std::string shape = "expected an opencv-matrix with 1..16 rows and cols";
+  const YAML::Node rows_node = node["rows"], cols_node = node["cols"], data = node["data"];
+  if (!rows_node || !cols_node) throw FileError(file, "key '" + key + "'", shape);
+  const int rows = AsInt(rows_node, file, key, shape);
+  const int cols = AsInt(cols_node, file, key, shape);
+  if (rows < 1 || rows > 16 || cols < 1 || cols > 16)
+    throw FileError(file, "key '" + key + "'", shape);
+  if (!data || !data.IsSequence() || data.size() != static_cast<std::size_t>(rows * cols)) {
     throw FileError(file, "key '" + key + "'", "data does not hold rows x cols numbers");
   }
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception&) {
-    throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
+  cv::Mat m(rows, cols, CV_64F);
+  for (int k = 0; k < rows * cols; ++k) {
+    try {
+      m.at<double>(k / cols, k % cols) = data[k].as<double>();
+    } catch (const YAML::Exception&) {
+      throw FileError(file, "key '" + key + "'", "expected an opencv-matrix of numbers");
+    }
   }
-  if (m.empty()) throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
-  m.convertTo(m, CV_64F);
   if (!cv::checkRange(m)) throw FileError(file, "key '" + key + "'", "holds non-finite values");
   return m;
 }
 
-cv::Matx33d ReadMatx33(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+cv::Matx33d ReadMatx33(const YAML::Node& fs, const std::string& file, const std::string& key) {
   const cv::Mat m = ReadMat(fs, file, key);
   if (m.rows != 3 || m.cols != 3) {
     throw FileError(
@@ -96,7 +96,7 @@ cv::Matx33d ReadMatx33(const cv::FileStorage& fs, const std::string& file, const
   return cv::Matx33d(m);
 }
 
-cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+cv::Mat ReadDistortion(const YAML::Node& fs, const std::string& file, const std::string& key) {
   cv::Mat m = ReadMat(fs, file, key);
   const int n = static_cast<int>(m.total());
   if ((m.rows != 1 && m.cols != 1) || !(n == 4 || n == 5 || n == 8 || n == 12 || n == 14)) {
@@ -106,11 +106,8 @@ cv::Mat ReadDistortion(const cv::FileStorage& fs, const std::string& file, const
   return m.reshape(1, 1).clone();
 }
 
-int ReadPositiveInt(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) throw FileError(file, "key '" + key + "'", "missing");
-  if (!node.isInt()) throw FileError(file, "key '" + key + "'", "expected an integer");
-  const int v = static_cast<int>(node);
+int ReadPositiveInt(const YAML::Node& fs, const std::string& file, const std::string& key) {
+  const int v = AsInt(Key(fs, file, key), file, key, "expected an integer");
   if (v <= 0 || v > 100000)
     throw FileError(file, "key '" + key + "'", "expected a positive image size");
   return v;
@@ -129,7 +126,7 @@ void CheckIntrinsics(const cv::Matx33d& K, const std::string& file, const std::s
 namespace {
 StereoCalibration LoadCalibrationUnchecked(const std::filesystem::path& yml) {
   const std::string file = yml.string();
-  cv::FileStorage fs = OpenForRead(yml);
+  const YAML::Node fs = OpenForRead(yml);
   StereoCalibration c;
   c.image_width = ReadPositiveInt(fs, file, "image_width");
   c.image_height = ReadPositiveInt(fs, file, "image_height");
@@ -148,13 +145,12 @@ StereoCalibration LoadCalibrationUnchecked(const std::filesystem::path& yml) {
   if (T.total() != 3) throw FileError(file, "key 'T'", "expected a 3-vector (3x1)");
   c.T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
   if (!(cv::norm(c.T) > 0)) throw FileError(file, "key 'T'", "expected a non-zero baseline");
-  const cv::FileNode rect = fs["rectified"];
-  if (rect.empty() || rect.isNone())
-    throw FileError(file, "key 'rectified'", "missing (expected 0 or 1)");
-  if (!rect.isInt() || (static_cast<int>(rect) != 0 && static_cast<int>(rect) != 1)) {
+  const YAML::Node rect = fs["rectified"];
+  if (!rect || rect.IsNull()) throw FileError(file, "key 'rectified'", "missing (expected 0 or 1)");
+  const int rect_value = AsInt(rect, file, "rectified", "expected 0 or 1");
+  if (rect_value != 0 && rect_value != 1)
     throw FileError(file, "key 'rectified'", "expected 0 or 1");
-  }
-  c.rectified = static_cast<int>(rect) == 1;
+  c.rectified = rect_value == 1;
   if (c.rectified && (cv::countNonZero(c.D1) || cv::countNonZero(c.D2) ||
                       cv::norm(c.R - cv::Matx33d::eye()) > 1e-9)) {
     throw FileError(file, "key 'rectified'", "rectified: 1 requires D1 = D2 = 0 and R = I");

@@ -180,6 +180,10 @@ TEST(CalibrationFile, StructureThatHangsOpenCvIsAFileErrorNotAHang) {
   const fs::path f = TempFile("hang.yml");
   std::ofstream(f, std::ios::binary) << "%YAML:1.\n---L:0\n- -- \n";
   ExpectFileError([&] { LoadCalibration(f); }, "hang.yml", "YAML");
+  // A second one (CI's fuzz run), a valid YAML map for yaml-cpp: OpenCV no longer reads the file.
+  std::ofstream(f, std::ios::binary | std::ios::trunc)
+      << "%YAML:1.0\n NL: ---\xff:\xff-\xff\n0\xff.-\xff\n-";
+  EXPECT_THROW(LoadCalibration(f), FileError);
 }
 
 }  // namespace
