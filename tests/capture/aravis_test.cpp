@@ -3,8 +3,8 @@
 #include <arv.h>
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,8 +21,6 @@
 #include "dataset/io.h"
 #include "test_util.h"
 
-extern char** environ;
-
 namespace pointing::capture {
 namespace {
 
@@ -35,7 +33,9 @@ using testing::RunCommand;
 class FakeGvCamera {
  public:
   FakeGvCamera() {
-    lock_fd_ = ::open("/tmp/pointing-fake-gv-camera.lock", O_CREAT | O_RDWR, 0666);
+    // O_CLOEXEC: the camera process must not inherit the lock, or a crashed test would leave
+    // an orphan holding it and every later test would wait on it.
+    lock_fd_ = ::open("/tmp/pointing-fake-gv-camera.lock", O_CREAT | O_RDWR | O_CLOEXEC, 0666);
     if (lock_fd_ >= 0) ::flock(lock_fd_, LOCK_EX);
     serial_ = "PT" + std::to_string(::getpid());
     Spawn();
@@ -62,12 +62,18 @@ class FakeGvCamera {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    if (posix_spawn(&pid_, exe.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
+    const pid_t parent = ::getpid();
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      // The camera dies with the test process, even when the test crashes.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(127);
+      const int null_fd = ::open("/dev/null", O_WRONLY);
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
+      ::execv(exe.c_str(), argv.data());
+      ::_exit(127);
+    }
   }
 
   /// Device id as Aravis lists it.
