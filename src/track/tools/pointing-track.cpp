@@ -22,6 +22,7 @@
 #include "capture/calibration.h"
 #include "capture/stereo_source.h"
 #include "common/check.h"
+#include "common/stats.h"
 #include "dataset/io.h"
 #include "track/body_tracker.h"
 
@@ -36,10 +37,9 @@ struct Errors {
   int observed = 0;      ///< ... and the tracker observed it
 };
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * v.size())))];
+// Nearest-rank quantile (common/stats.h); NaN for no samples.
+double Quantile(const std::vector<double>& v, double q) {
+  return pointing::Quantile(v, q).value_or(std::nan(""));
 }
 
 nlohmann::json Report(const Errors& e) {
