@@ -31,6 +31,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "capture/calibration.h"
+#include "common/stats.h"
 #include "hmm/cascade.h"
 #include "hmm/model_io.h"
 #include "pipeline/cascade_provider.h"
@@ -63,12 +64,9 @@ double WallS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Nearest-rank quantile (q in 0..1) of a sample.
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+// Nearest-rank quantile (common/stats.h); 0 for no samples.
+double Quantile(const std::vector<double>& v, double q) {
+  return pointing::Quantile(v, q).value_or(0.0);
 }
 
 double PeakRssMb() {

@@ -29,6 +29,7 @@
 #include "capture/depth.h"
 #include "capture/stereo_source.h"
 #include "common/check.h"
+#include "common/stats.h"
 #include "dataset/io.h"
 #include "pipeline/cascade_provider.h"
 #include "pipeline/config.h"
@@ -69,12 +70,6 @@ std::optional<fs::path> SceneBeside(const fs::path& take) {
     if (fs::exists(p)) return p;
   }
   return std::nullopt;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * v.size())))];
 }
 
 // Draws the tracked parts, the ray, the phase likelihoods and the task on the left image.
@@ -385,8 +380,8 @@ int Run(int argc, char** argv) {
   const auto& stats = source->stats();
   spdlog::info(
       "{} frames in {:.2f} s ({:.1f} frames/s wall; processing median {:.2f} ms, p99 {:.2f} ms){}",
-      frames, wall_s, wall_s > 0 ? frames / wall_s : 0.0, Quantile(frame_ms, 0.5),
-      Quantile(frame_ms, 0.99), g_stop ? " (stopped by signal)" : "");
+      frames, wall_s, wall_s > 0 ? frames / wall_s : 0.0, Quantile(frame_ms, 0.5).value_or(0.0),
+      Quantile(frame_ms, 0.99).value_or(0.0), g_stop ? " (stopped by signal)" : "");
   spdlog::info(
       "events: {} phase, {} target_selected, {} guidance, {} cursor; sink {}: {} written, {} "
       "dropped",
