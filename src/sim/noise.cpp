@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace pointing::sim {
 
@@ -19,36 +21,85 @@ TrackingNoise::TrackingNoise(const TrackingNoiseOptions& options, const StereoCa
   }
 }
 
-std::optional<Eigen::Vector3d> TrackingNoise::ObservePart(PartState& state,
-                                                          const Eigen::Vector3d& p,
-                                                          const Eigen::Vector2d& push_px,
-                                                          double pull_disparity, double sigma_gain,
-                                                          double dt, double time_s) {
+void TrackingNoise::DrawPart(PartState& state, const Eigen::Vector3d& sigma, double dt,
+                             double time_s, Eigen::Vector3d* white, bool* dropped) {
   // The slow part: AR(1) with the given time constant, stationary variance slow_fraction * sigma^2.
   const double rho = dt > 0 ? std::exp(-dt / options_.correlation_time_s) : 0.0;
   const double slow_sd = std::sqrt(options_.slow_fraction);
   const double white_sd = std::sqrt(1.0 - options_.slow_fraction);
   const double innovation = std::sqrt(std::max(0.0, 1.0 - rho * rho));
-  const Eigen::Vector3d sigma(options_.lateral_sigma_px, options_.lateral_sigma_px,
-                              options_.disparity_sigma_px * sigma_gain);
   for (int i = 0; i < 3; ++i) {
     state.slow[i] = rho * state.slow[i] + innovation * rng_.Normal(0, slow_sd * sigma[i]);
   }
-  Eigen::Vector3d white;
-  for (int i = 0; i < 3; ++i) white[i] = rng_.Normal(0, white_sd * sigma[i]);
+  for (int i = 0; i < 3; ++i) (*white)[i] = rng_.Normal(0, white_sd * sigma[i]);
   // Drop-outs: a Poisson process of tracking losses.
   if (time_s >= state.dropout_until_s &&
       rng_.Bernoulli(1.0 - std::exp(-options_.dropout_rate_hz * std::max(dt, 1e-3)))) {
     state.dropout_until_s = time_s + rng_.Uniform(options_.min_dropout_s, options_.max_dropout_s);
   }
-  if (time_s < state.dropout_until_s) return std::nullopt;
+  *dropped = time_s < state.dropout_until_s;
+}
+
+void TrackingNoise::AdvanceGrid(double time_s) {
+  const double rate = options_.base_rate_hz;
+  const double steps = time_s * rate;
+  const auto n = static_cast<std::int64_t>(std::llround(steps));
+  if (std::abs(steps - static_cast<double>(n)) > 1e-6 || n < grid_step_) {
+    throw std::invalid_argument("tracking noise: frame time " + std::to_string(time_s) +
+                                " s is not on the " + std::to_string(rate) +
+                                " Hz noise grid (base_rate_hz must be a multiple of the frame "
+                                "rate) or goes back in time");
+  }
+  // One draw per grid step in units of sigma, in a fixed order, whatever the frame rate.
+  const double dt = 1.0 / rate;
+  const double rho = std::exp(-dt / options_.correlation_time_s);
+  const double innovation = std::sqrt(std::max(0.0, 1.0 - rho * rho));
+  const double p_drop = 1.0 - std::exp(-options_.dropout_rate_hz * std::max(dt, 1e-3));
+  while (grid_step_ < n) {
+    const bool first = grid_step_ < 0;
+    grid_step_ = first ? n : grid_step_ + 1;
+    grid_time_s_ = static_cast<double>(grid_step_) / rate;
+    for (auto& state : parts_) {
+      for (int i = 0; i < 3; ++i) {
+        state.slow_unit[i] =
+            first ? rng_.Normal(0, 1) : rho * state.slow_unit[i] + innovation * rng_.Normal(0, 1);
+      }
+      for (int i = 0; i < 3; ++i) state.white_unit[i] = rng_.Normal(0, 1);
+      if (grid_time_s_ >= state.dropout_until_s && rng_.Bernoulli(p_drop)) {
+        state.dropout_until_s =
+            grid_time_s_ + rng_.Uniform(options_.min_dropout_s, options_.max_dropout_s);
+      }
+    }
+    for (auto& j : joint_unit_)
+      j = Eigen::Vector3d(rng_.Normal(0, 1), rng_.Normal(0, 1), rng_.Normal(0, 1));
+  }
+}
+
+std::optional<Eigen::Vector3d> TrackingNoise::ObservePart(PartState& state,
+                                                          const Eigen::Vector3d& p,
+                                                          const Eigen::Vector2d& push_px,
+                                                          double pull_disparity, double sigma_gain,
+                                                          double dt, double time_s) {
+  const Eigen::Vector3d sigma(options_.lateral_sigma_px, options_.lateral_sigma_px,
+                              options_.disparity_sigma_px * sigma_gain);
+  Eigen::Vector3d slow, white;  // px
+  bool dropped = false;
+  if (options_.base_rate_hz > 0) {
+    slow = std::sqrt(options_.slow_fraction) * sigma.cwiseProduct(state.slow_unit);
+    white = std::sqrt(1.0 - options_.slow_fraction) * sigma.cwiseProduct(state.white_unit);
+    dropped = grid_time_s_ < state.dropout_until_s;
+  } else {
+    DrawPart(state, sigma, dt, time_s, &white, &dropped);
+    slow = state.slow;
+  }
+  if (dropped) return std::nullopt;
   if (p.z() < 0.3) return std::nullopt;
   const Eigen::Vector2d uv = camera_.Project(p) + push_px;
   if (!camera_.InImage(uv, options_.image_margin_px)) return std::nullopt;
-  const double d = camera_.Disparity(p.z()) + pull_disparity + state.slow[2] + white[2];
+  const double d = camera_.Disparity(p.z()) + pull_disparity + slow[2] + white[2];
   if (d < 0.5) return std::nullopt;
-  const double u = uv.x() + state.slow[0] + white[0];
-  const double v = uv.y() + state.slow[1] + white[1];
+  const double u = uv.x() + slow[0] + white[0];
+  const double v = uv.y() + slow[1] + white[1];
   const double z = camera_.focal_px * camera_.baseline_m / d;
   return Eigen::Vector3d((u - camera_.cx_px) * z / camera_.focal_px,
                          (v - camera_.cy_px) * z / camera_.focal_px, z);
@@ -56,6 +107,7 @@ std::optional<Eigen::Vector3d> TrackingNoise::ObservePart(PartState& state,
 
 Eigen::Vector3d TrackingNoise::NoisyJoint(const Eigen::Vector3d& p, int index) {
   const double s = options_.joint_sigma_m;
+  if (options_.base_rate_hz > 0) return p + joint_bias_[index] + s * joint_unit_[index];
   return p + joint_bias_[index] +
          Eigen::Vector3d(rng_.Normal(0, s), rng_.Normal(0, s), rng_.Normal(0, s));
 }
@@ -63,6 +115,7 @@ Eigen::Vector3d TrackingNoise::NoisyJoint(const Eigen::Vector3d& p, int index) {
 TrackedParts TrackingNoise::Observe(const BodyPose& pose, double time_s) {
   const double dt = last_time_s_ < 0 ? 0.0 : time_s - last_time_s_;
   last_time_s_ = time_s;
+  if (options_.base_rate_hz > 0) AdvanceGrid(time_s);
   // What the blobs' centroids are before tracking noise.
   const Eigen::Vector3d face = pose.face + face_blob_offset_m_ * (-pose.R_head.col(1));
   auto hand_blob = [&](const ArmPose& arm) {

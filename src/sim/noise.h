@@ -40,6 +40,12 @@ struct TrackingNoiseOptions {
   double max_face_blob_offset_m = 0.03;  ///< per subject: face blob centroid towards the neck
   double joint_sigma_m = 0.03;           ///< --joints: skeleton-tracker joint noise per axis
   double joint_bias_sigma_m = 0.02;      ///< --joints: per-take joint bias per axis
+  /// Time grid the noise is drawn on, Hz; 0 = the take's own frames (one draw per frame). A
+  /// multiple of the frame rate makes takes of the same people at different rates see the same
+  /// noise at the instants they share (30: a 10 frames/s take is its 30 frames/s twin's every
+  /// third frame), so a frame-rate comparison measures the frame rate, not two noise draws
+  /// (common random numbers). Same noise statistics per frame either way.
+  double base_rate_hz = 0.0;
 };
 
 /// Observed positions for one frame (nullopt = not observed).
@@ -54,13 +60,23 @@ class TrackingNoise {
   TrackingNoise(const TrackingNoiseOptions& options, const StereoCameraModel& camera,
                 const Subject& subject, std::uint64_t seed);
   /// The tracker's output for the true pose at time_s.
+  /// @throws std::invalid_argument if base_rate_hz > 0 and time_s is not on its grid.
   TrackedParts Observe(const BodyPose& pose, double time_s);
 
  private:
   struct PartState {
     Eigen::Vector3d slow = Eigen::Vector3d::Zero();  // (u px, v px, d px)
     double dropout_until_s = -1;
+    // base_rate_hz > 0: the latest grid step's slow and white parts in units of their sigma.
+    Eigen::Vector3d slow_unit = Eigen::Vector3d::Zero();
+    Eigen::Vector3d white_unit = Eigen::Vector3d::Zero();
   };
+  /// Draws this frame's noise of one part (state.slow and *white: u px, v px, d px); sets
+  /// *dropped for a tracking loss.
+  void DrawPart(PartState& state, const Eigen::Vector3d& sigma, double dt, double time_s,
+                Eigen::Vector3d* white, bool* dropped);
+  /// base_rate_hz > 0: advances every part's noise over the grid steps up to time_s.
+  void AdvanceGrid(double time_s);
   std::optional<Eigen::Vector3d> ObservePart(PartState& state, const Eigen::Vector3d& p_camera,
                                              const Eigen::Vector2d& push_px, double pull_disparity,
                                              double sigma_gain, double dt, double time_s);
@@ -73,6 +89,9 @@ class TrackingNoise {
   double hand_blob_offset_m_ = 0;
   double face_blob_offset_m_ = 0;
   std::array<Eigen::Vector3d, 4> joint_bias_;
+  std::array<Eigen::Vector3d, 4> joint_unit_{};  // base_rate_hz > 0: latest step's joint noise
+  std::int64_t grid_step_ = -1;                  // base_rate_hz > 0: last step drawn
+  double grid_time_s_ = 0;                       // its time
   double last_time_s_ = -1;
 };
 

@@ -55,6 +55,13 @@ bool SimulatorOptions::IsValid(std::string* why) const {
     return fail("unknown --image-format '" + image_format + "' (expected png or jpg)");
   if (tracking.disparity_sigma_px < 0 || tracking.lateral_sigma_px < 0)
     return fail("noise sigmas must be >= 0");
+  if (tracking.base_rate_hz != 0) {
+    const double ratio = tracking.base_rate_hz / fps;
+    if (!(ratio >= 1 - 1e-9) || std::abs(ratio - std::round(ratio)) > 1e-9)
+      return fail("--noise-base-rate must be 0 or a whole multiple of --fps (got " +
+                  std::to_string(tracking.base_rate_hz) + " Hz at " + std::to_string(fps) +
+                  " frames/s)");
+  }
   return true;
 }
 
@@ -126,7 +133,7 @@ SimulatedTake Simulator::Simulate(const TakeScript& script) const {
       static_cast<std::int64_t>(std::floor(script.duration_s * options_.fps + 1e-9)) + 1;
   TrackingNoise noise(
       options_.tracking, camera_, subject,
-      DeriveSeed(options_.seed,
+      DeriveSeed(options_.noise_seed.value_or(options_.seed),
                  {kNoiseKey, static_cast<std::uint64_t>(subject.index), TakeKey(script)}));
   dataset::Take& take = out.take;
   take.subject = subject.id;
@@ -195,6 +202,9 @@ SimulatedTake Simulator::Simulate(const TakeScript& script) const {
   meta.extra["generator"] = "pointing-sim";
   meta.extra["session"] = std::string(ToString(script.session));
   meta.extra["seed"] = std::to_string(options_.seed);
+  if (options_.noise_seed) meta.extra["noise_seed"] = std::to_string(*options_.noise_seed);
+  if (options_.tracking.base_rate_hz > 0)
+    meta.extra["noise_base_rate_hz"] = std::to_string(options_.tracking.base_rate_hz);
   meta.extra["resolution"] = options_.resolution;
   meta.extra["noise"] = options_.noise ? "tracker" : "none";
   if (script.scenario != Scenario::kNone)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,11 @@
 namespace pointing::sim {
 
 struct SimulatorOptions {
-  int subjects = 12;                   ///< paper: twelve people
-  std::uint64_t seed = 1;              ///< fixes people and gestures
+  int subjects = 12;       ///< paper: twelve people
+  std::uint64_t seed = 1;  ///< fixes people and gestures
+  /// Tracker noise drawn from this seed instead of `seed`: the same people and gestures seen
+  /// through another realisation of the noise (nullopt = derived from `seed`).
+  std::optional<std::uint64_t> noise_seed;
   double fps = 10.0;                   ///< sampling rate, frames/s (paper: ~10 frames/s)
   std::string resolution = "320x240";  ///< camera: 320x240 (f = 400 px) or 640x480 (f = 800 px)
   bool markers = true;         ///< stage-1 marker sessions (paper: 2,004 gestures for 12 people)

@@ -273,37 +273,127 @@ TEST(Simulator, RejectsBadOptions) {
   EXPECT_NE(why.find("1024x768"), std::string::npos);
 }
 
-// Property of the noise model: depth error sd = z^2 sigma_d / (f b) (stereo error propagation).
-TEST(TrackingNoise, DepthErrorGrowsWithTheSquareOfDistance) {
+/// A right hand standing still at depth z (m), observed every 2 s (the slow component
+/// decorrelates: independent samples); returns the sd of its depth error, m.
+double StillHandDepthErrorSd(const TrackingNoiseOptions& o, double z) {
+  const StereoCameraModel cam = StereoCameraModel::ForResolution(320, 240);
+  TrackingNoise noise(o, cam, Subject{}, 11);
+  BodyPose pose;
+  pose.R_head = BodyRotation(0);
+  pose.face = Eigen::Vector3d(0.0, -0.3, z);
+  for (ArmPose* arm : {&pose.left, &pose.right}) {
+    arm->hand = Eigen::Vector3d(0.4, 0.2, z);
+    arm->wrist = arm->hand + Eigen::Vector3d(0, 0.05, 0);
+    arm->shoulder = arm->elbow = arm->hand;
+  }
+  double sum = 0, sum2 = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const auto seen = noise.Observe(pose, 2.0 * i);
+    if (!seen.right_hand) return -1;
+    const double e = seen.right_hand->z() - z;
+    sum += e;
+    sum2 += e * e;
+  }
+  // A time off the noise grid is a broken contract.
+  if (o.base_rate_hz > 0) {
+    EXPECT_THROW(noise.Observe(pose, 2.0 * n + 0.01), std::invalid_argument);
+  }
+  return std::sqrt(sum2 / n - (sum / n) * (sum / n));
+}
+
+TrackingNoiseOptions StillHandNoise() {
   TrackingNoiseOptions o;
   o.dropout_rate_hz = 0;
   o.max_hand_blob_offset_m = o.max_face_blob_offset_m = 0;
+  return o;
+}
+
+// Property of the noise model: depth error sd = z^2 sigma_d / (f b) (stereo error propagation).
+TEST(TrackingNoise, DepthErrorGrowsWithTheSquareOfDistance) {
+  const TrackingNoiseOptions o = StillHandNoise();
   const StereoCameraModel cam = StereoCameraModel::ForResolution(320, 240);
-  Subject s;
   for (double z : {2.0, 4.0}) {
-    TrackingNoise noise(o, cam, s, 11);
-    BodyPose pose;
-    pose.R_head = BodyRotation(0);
-    pose.face = Eigen::Vector3d(0.0, -0.3, z);
-    for (ArmPose* arm : {&pose.left, &pose.right}) {
-      arm->hand = Eigen::Vector3d(0.4, 0.2, z);
-      arm->wrist = arm->hand + Eigen::Vector3d(0, 0.05, 0);
-      arm->shoulder = arm->elbow = arm->hand;
-    }
-    double sum = 0, sum2 = 0;
-    const int n = 4000;
-    for (int i = 0; i < n; ++i) {
-      // 10 s apart: the slow component decorrelates, samples are independent.
-      const auto seen = noise.Observe(pose, 10.0 * i);
-      ASSERT_TRUE(seen.right_hand);
-      const double e = seen.right_hand->z() - z;
-      sum += e;
-      sum2 += e * e;
-    }
-    const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
     const double expected = z * z * o.disparity_sigma_px / (cam.focal_px * cam.baseline_m);
-    EXPECT_NEAR(sd, expected, 0.1 * expected) << "z = " << z;
+    EXPECT_NEAR(StillHandDepthErrorSd(o, z), expected, 0.1 * expected) << "z = " << z;
   }
+}
+
+// base_rate_hz: takes at 10 and 30 frames/s of the same people see the same tracker output at
+// the instants they share (common random numbers), and nothing else about the take changes.
+TEST(TrackingNoise, GridNoiseIsSharedAcrossFrameRates) {
+  SimulatorOptions slow = SmallOptions(), fast = SmallOptions();
+  fast.fps = 30;
+  slow.tracking.base_rate_hz = fast.tracking.base_rate_hz = 30;
+  const Simulator a(slow), b(fast);
+  const SimulatedTake ta = a.Simulate(a.Scripts().back()), tb = b.Simulate(b.Scripts().back());
+  ASSERT_GT(ta.take.tracks.size(), 50u);
+  int observed = 0, dropped = 0;
+  for (std::size_t k = 0; k < ta.take.tracks.size() && 3 * k < tb.take.tracks.size(); ++k) {
+    const auto& ra = ta.take.tracks[k];
+    const auto& rb = tb.take.tracks[3 * k];
+    ASSERT_DOUBLE_EQ(ra.time_s, rb.time_s);
+    for (auto part : {&dataset::TrackRow::head, &dataset::TrackRow::left_hand,
+                      &dataset::TrackRow::right_hand}) {
+      ASSERT_EQ((ra.*part).has_value(), (rb.*part).has_value()) << "frame " << k;
+      if (ra.*part) {
+        EXPECT_EQ(*(ra.*part), *(rb.*part)) << "frame " << k;
+        ++observed;
+      } else {
+        ++dropped;
+      }
+    }
+  }
+  EXPECT_GT(observed, 100);
+  // Per-frame noise (not a copy of the truth) and per-frame rate (the default) differ.
+  const SimulatedTake tc = Simulator(SmallOptions()).Simulate(a.Scripts().back());
+  double noise = 0, other = 0;
+  for (std::size_t k = 0; k < ta.take.tracks.size(); ++k) {
+    const auto& r = ta.take.tracks[k];
+    if (r.right_hand && ta.truth[k].right_hand)
+      noise += (*r.right_hand - *ta.truth[k].right_hand).norm();
+    if (r.right_hand && tc.take.tracks[k].right_hand)
+      other += (*r.right_hand - *tc.take.tracks[k].right_hand).norm();
+  }
+  EXPECT_GT(noise, 0.1);
+  EXPECT_GT(other, 0.1);
+}
+
+// The grid draw has the per-frame statistics of the default draw: depth error sd as above.
+TEST(TrackingNoise, GridNoiseHasTheSameDepthError) {
+  TrackingNoiseOptions o = StillHandNoise();
+  o.base_rate_hz = 30;
+  const StereoCameraModel cam = StereoCameraModel::ForResolution(320, 240);
+  const double z = 3.0;
+  const double expected = z * z * o.disparity_sigma_px / (cam.focal_px * cam.baseline_m);
+  EXPECT_NEAR(StillHandDepthErrorSd(o, z), expected, 0.1 * expected);
+}
+
+TEST(Simulator, NoiseSeedChangesOnlyTheNoise) {
+  SimulatorOptions base = SmallOptions(), other = SmallOptions();
+  other.noise_seed = 12345;
+  const Simulator a(base), b(other);
+  const SimulatedTake ta = a.Simulate(a.Scripts().back()), tb = b.Simulate(b.Scripts().back());
+  ASSERT_EQ(ta.truth.size(), tb.truth.size());
+  double differ = 0;
+  for (std::size_t k = 0; k < ta.truth.size(); ++k) {
+    ASSERT_EQ(*ta.truth[k].right_hand, *tb.truth[k].right_hand);
+    EXPECT_EQ((*ta.take.labels)[k].phase, (*tb.take.labels)[k].phase);
+    const auto &ha = ta.take.tracks[k].right_hand, &hb = tb.take.tracks[k].right_hand;
+    if (ha && hb) differ += (*ha - *hb).norm();
+  }
+  EXPECT_GT(differ, 0.1);
+}
+
+TEST(Simulator, RejectsANoiseGridThatIsNotAMultipleOfTheFrameRate) {
+  SimulatorOptions o;
+  o.fps = 10;
+  o.tracking.base_rate_hz = 25;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("noise-base-rate"), std::string::npos);
+  o.tracking.base_rate_hz = 30;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
 }
 
 }  // namespace

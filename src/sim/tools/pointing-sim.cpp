@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     SimulatorOptions options;
     std::string out, check_only, scenario = "none", sepo;
     bool check = false, no_markers = false, no_noise = false, verbose = false;
-    long long seed = 1;
+    long long seed = 1, noise_seed = -1;
     po::options_description desc("pointing-sim options");
     desc.add_options()("help,h", "show this help")(
         "out", po::value(&out), "dataset folder to write (scene.yml + <subject>/<take>/)")(
@@ -56,6 +56,11 @@ int main(int argc, char** argv) {
         "tracker disparity noise, px")(
         "lateral-sigma", po::value(&options.tracking.lateral_sigma_px)->default_value(1.0),
         "tracker image jitter, px")(
+        "noise-seed", po::value(&noise_seed),
+        "tracker noise from this seed: same people and gestures, another noise draw")(
+        "noise-base-rate", po::value(&options.tracking.base_rate_hz)->default_value(0.0),
+        "draw the tracker noise on this time grid, Hz (a multiple of --fps; 0 = per frame): "
+        "takes at 10 and 30 frames/s with 30 share their noise")(
         "image-format", po::value(&options.image_format)->default_value("png"), "png or jpg")(
         "check", po::bool_switch(&check), "score head-hand / shoulder-hand lines of the output")(
         "check-only", po::value(&check_only), "score an existing dataset and exit")(
@@ -88,6 +93,10 @@ int main(int argc, char** argv) {
     if (out.empty()) throw std::invalid_argument("--out DATASET is required");
     if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
     options.seed = static_cast<std::uint64_t>(seed);
+    if (vm.count("noise-seed")) {
+      if (noise_seed < 0) throw std::invalid_argument("--noise-seed must be >= 0");
+      options.noise_seed = static_cast<std::uint64_t>(noise_seed);
+    }
     options.markers = !no_markers;
     options.scenario = pointing::sim::ParseScenario(scenario);
     if (options.scenario != pointing::sim::Scenario::kNone && vm["take-prefix"].defaulted())
