@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/check.h"
+#include "common/cli.h"
 #include "dataset/io.h"
 #include "training/training.h"
 
@@ -31,9 +32,7 @@ std::vector<std::string> SplitList(const std::string& s) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("pointing-train");
   spdlog::set_default_logger(logger);
   std::string data_dir, out_dir, subjects, exclude, input, decision;
@@ -72,54 +71,46 @@ int main(int argc, char** argv) {
       po::value<int>(&options.spotting.max_iterations)
           ->default_value(options.spotting.max_iterations),
       "stage-2 Baum-Welch iterations at most")("no-progress", "do not draw the progress bar");
-  try {
-    po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    po::notify(vm);
-    if (input == "posterior") {
-      options.spotting.input = pointing::hmm::SpottingInput::kPosterior;
-    } else if (input == "state_mean") {
-      options.spotting.input = pointing::hmm::SpottingInput::kStateMean;
-    } else {
-      throw po::error("--stage2-input must be state_mean or posterior, not '" + input + "'");
-    }
-    if (decision == "network") {
-      options.spotting.decision = pointing::hmm::SpottingDecision::kNetwork;
-    } else if (decision != "window") {
-      throw po::error("--decision must be window or network, not '" + decision + "'");
-    }
-    if (vm.count("all-windows")) options.whole_windows_only = false;
-    options.spotting.Validate();
-    options.subjects = SplitList(subjects);
-    options.exclude_subjects = SplitList(exclude);
-
-    const pointing::dataset::Dataset data = pointing::dataset::ReadDataset(data_dir);
-    if (data.takes.empty()) throw pointing::FileError(data_dir, "", "dataset has no takes");
-    std::unique_ptr<boost::timer::progress_display> bar;
-    pointing::training::TrainingSummary summary;
-    const bool show = !vm.count("no-progress");
-    const auto models =
-        pointing::training::Train(data, options, &summary, [&](int done, int total) {
-          if (!show) return;
-          if (!bar) bar = std::make_unique<boost::timer::progress_display>(total, std::cerr);
-          while (static_cast<int>(bar->count()) < done) ++(*bar);
-        });
-    for (const auto& s : summary.skipped) spdlog::warn("skipped {}", s);
-    pointing::training::SaveModels(out_dir, models);
-    std::cout << summary.Report() << "\nmodels written to " << out_dir << "\n";
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
     return 0;
-  } catch (const po::error& e) {
-    std::cerr << "pointing-train: " << e.what() << " (see --help)\n";
-    return 2;
-  } catch (const pointing::FileError& e) {
-    std::cerr << "pointing-train: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "pointing-train: " << e.what() << "\n";
-    return 2;
   }
+  po::notify(vm);
+  if (input == "posterior") {
+    options.spotting.input = pointing::hmm::SpottingInput::kPosterior;
+  } else if (input == "state_mean") {
+    options.spotting.input = pointing::hmm::SpottingInput::kStateMean;
+  } else {
+    throw po::error("--stage2-input must be state_mean or posterior, not '" + input + "'");
+  }
+  if (decision == "network") {
+    options.spotting.decision = pointing::hmm::SpottingDecision::kNetwork;
+  } else if (decision != "window") {
+    throw po::error("--decision must be window or network, not '" + decision + "'");
+  }
+  if (vm.count("all-windows")) options.whole_windows_only = false;
+  options.spotting.Validate();
+  options.subjects = SplitList(subjects);
+  options.exclude_subjects = SplitList(exclude);
+
+  const pointing::dataset::Dataset data = pointing::dataset::ReadDataset(data_dir);
+  if (data.takes.empty()) throw pointing::FileError(data_dir, "", "dataset has no takes");
+  std::unique_ptr<boost::timer::progress_display> bar;
+  pointing::training::TrainingSummary summary;
+  const bool show = !vm.count("no-progress");
+  const auto models = pointing::training::Train(data, options, &summary, [&](int done, int total) {
+    if (!show) return;
+    if (!bar) bar = std::make_unique<boost::timer::progress_display>(total, std::cerr);
+    while (static_cast<int>(bar->count()) < done) ++(*bar);
+  });
+  for (const auto& s : summary.skipped) spdlog::warn("skipped {}", s);
+  pointing::training::SaveModels(out_dir, models);
+  std::cout << summary.Report() << "\nmodels written to " << out_dir << "\n";
+  return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return pointing::RunCli("pointing-train", argc, argv, Run); }

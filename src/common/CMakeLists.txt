@@ -1,4 +1,6 @@
-add_library(pointing_common STATIC check.cpp atomic_file.cpp stats.cpp)
+add_library(pointing_common STATIC check.cpp atomic_file.cpp stats.cpp cli.cpp)
 add_library(pointing::common ALIAS pointing_common)
 target_include_directories(pointing_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(pointing_common PUBLIC cxx_std_20)
+# cli.cpp tells a usage error (Boost.Program_options) from others.
+target_link_libraries(pointing_common PRIVATE Boost::program_options)

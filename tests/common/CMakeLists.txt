@@ -1,1 +1,2 @@
-pointing_add_test(common_test SOURCES atomic_file_test.cpp stats_test.cpp LIBS pointing::common)
+pointing_add_test(common_test SOURCES atomic_file_test.cpp stats_test.cpp cli_test.cpp
+  LIBS pointing::common Boost::program_options)

@@ -31,6 +31,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "capture/calibration.h"
+#include "common/cli.h"
 #include "common/stats.h"
 #include "hmm/cascade.h"
 #include "hmm/model_io.h"
@@ -256,11 +257,4 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "pointing-bench: " << e.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return pointing::RunCli("pointing-bench", argc, argv, Run); }

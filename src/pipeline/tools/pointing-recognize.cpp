@@ -15,6 +15,7 @@
 #include <iostream>
 
 #include "common/check.h"
+#include "common/cli.h"
 #include "dataset/io.h"
 #include "pipeline/config.h"
 #include "pipeline/evaluate.h"
@@ -70,9 +71,7 @@ Input ReadInput(const po::variables_map& vm) {
   return in;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-recognize"));
   po::options_description desc("pointing-recognize options");
   // clang-format off
@@ -92,140 +91,133 @@ int main(int argc, char** argv) {
     ("trace", po::value<std::string>(), "per-frame CSV trace (pipeline/trace.h) of a single take")
     ("print-config", "print the effective options as YAML and exit");
   // clang-format on
-  try {
-    po::variables_map vm;
-    po::positional_options_description positional;
-    positional.add("take", -1);  // bare arguments are take folders
-    po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    pipeline::RecognizerOptions options;
-    if (vm.count("config"))
-      options = pipeline::LoadRecognizerOptions(vm["config"].as<std::string>());
-    if (vm.count("estimator")) options.estimator = vm["estimator"].as<std::string>();
-    std::string why;
-    if (!options.IsValid(&why)) throw std::invalid_argument(why);
-    if (vm.count("print-config")) {
-      std::cout << pipeline::ToYaml(options);
-      return 0;
-    }
-    if (!vm.count("take") && !vm.count("data"))
-      throw std::invalid_argument("give --take or --data");
-
-    // Phase provider.
-    std::string phases = vm["phases"].as<std::string>();
-    const fs::path models = vm["models"].as<std::string>();
-    if (phases == "auto") {
-#ifdef POINTING_HAVE_CASCADE
-      phases = fs::exists(models / "hemisphere.yml") ? "cascade" : "labels";
-#else
-      phases = "labels";
-#endif
-      if (phases == "labels")
-        spdlog::warn("no models in {}: phases from the takes' labels", models.string());
-    }
-    pipeline::ProviderFactory factory;
-    if (phases == "labels") {
-      factory = [](const dataset::Take& take,
-                   const dataset::Scene&) -> std::unique_ptr<pipeline::PhaseProvider> {
-        if (!take.labels)
-          throw FileError((take.dir / "labels.csv").string(), "", "missing (--phases labels)");
-        return std::make_unique<pipeline::LabelPhaseProvider>(*take.labels);
-      };
-    } else if (phases == "cascade") {
-#ifdef POINTING_HAVE_CASCADE
-      pipeline::CascadePhaseProvider probe(models);  // fail early on bad model files
-      factory = [models](const dataset::Take&,
-                         const dataset::Scene& scene) -> std::unique_ptr<pipeline::PhaseProvider> {
-        return std::make_unique<pipeline::CascadePhaseProvider>(models, scene);
-      };
-#else
-      throw std::invalid_argument("--phases cascade: built without src/hmm");
-#endif
-    } else {
-      throw std::invalid_argument("--phases must be cascade, labels or auto, not '" + phases + "'");
-    }
-
-    const Input input = ReadInput(vm);
-    const bool evaluate_to_stdout = vm.count("evaluate") && vm["evaluate"].as<std::string>() == "-";
-    std::unique_ptr<pipeline::EventSink> sink;
-    if (vm.count("events")) {
-      sink = pipeline::OpenSink(vm["events"].as<std::string>());
-    } else if (!evaluate_to_stdout) {
-      sink = pipeline::OpenSink("stdout");
-    }
-
-    std::unique_ptr<pipeline::TraceWriter> trace;
-    if (vm.count("trace")) {
-      if (input.takes.size() != 1) throw std::invalid_argument("--trace needs exactly one take");
-      trace = std::make_unique<pipeline::TraceWriter>(vm["trace"].as<std::string>());
-    }
-
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
-    pipeline::EvaluationOptions eval_options;
-    eval_options.recognizer = options;
-    pipeline::EvaluationReport report;
-    pipeline::EventCounts totals;
-    std::int64_t frames = 0;
-    const bool many = input.takes.size() > 1;
-    for (std::size_t k = 0; k < input.takes.size() && !g_stop; ++k) {
-      const dataset::Take& take = input.takes[k];
-      const dataset::Scene& scene = input.scenes[k];
-      if (phases == "labels" && !take.labels) {
-        spdlog::warn("{}: no labels.csv, skipped (--phases labels)", take.dir.string());
-        continue;
-      }
-      if (vm.count("evaluate") &&
-          !pipeline::EvaluateTake(take, scene, factory, eval_options, report))
-        spdlog::warn("{}: no labels.csv, not evaluated", take.dir.string());
-      pipeline::Recognizer recognizer(scene, factory(take, scene), options);
-      for (const auto& row : take.tracks) {
-        if (g_stop) break;
-        const auto& frame = recognizer.Process(row);
-        ++frames;
-        if (trace) trace->Write(frame);
-        if (!sink) continue;
-        for (const auto& e : frame.events) {
-          nlohmann::json j = pipeline::ToJson(e, recognizer.X_robot_camera());
-          if (many) j["take"] = take.subject + "/" + take.name;
-          sink->Write(j);
-        }
-      }
-      const auto s = recognizer.summary();
-      totals.phase += s.events.phase;
-      totals.target_selected += s.events.target_selected;
-      totals.guidance += s.events.guidance;
-      totals.cursor += s.events.cursor;
-      totals.gestures += s.events.gestures;
-      spdlog::info("{}/{}: {}", take.subject, take.name, s.BriefReport());
-    }
-    spdlog::info(
-        "{} takes, {} frames; events: {} phase, {} target_selected, {} guidance, {} cursor{}",
-        input.takes.size(), frames, totals.phase, totals.target_selected, totals.guidance,
-        totals.cursor, g_stop ? " (stopped by signal)" : "");
-    if (sink)
-      spdlog::info("sink {}: {} written, {} dropped", sink->destination(), sink->stats().written,
-                   sink->stats().dropped);
-    if (vm.count("evaluate")) {
-      const std::string text = report.ToJson().dump(2) + "\n";
-      if (evaluate_to_stdout) {
-        std::cout << text;
-      } else {
-        std::ofstream out(vm["evaluate"].as<std::string>());
-        if (!out) throw FileError(vm["evaluate"].as<std::string>(), "", "cannot write the report");
-        out << text;
-      }
-    }
+  po::variables_map vm;
+  po::positional_options_description positional;
+  positional.add("take", -1);  // bare arguments are take folders
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
     return 0;
-  } catch (const FileError& e) {
-    std::cerr << "pointing-recognize: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "pointing-recognize: " << e.what() << "\n";
-    return 2;
   }
+  pipeline::RecognizerOptions options;
+  if (vm.count("config")) options = pipeline::LoadRecognizerOptions(vm["config"].as<std::string>());
+  if (vm.count("estimator")) options.estimator = vm["estimator"].as<std::string>();
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  if (vm.count("print-config")) {
+    std::cout << pipeline::ToYaml(options);
+    return 0;
+  }
+  if (!vm.count("take") && !vm.count("data")) throw std::invalid_argument("give --take or --data");
+
+  // Phase provider.
+  std::string phases = vm["phases"].as<std::string>();
+  const fs::path models = vm["models"].as<std::string>();
+  if (phases == "auto") {
+#ifdef POINTING_HAVE_CASCADE
+    phases = fs::exists(models / "hemisphere.yml") ? "cascade" : "labels";
+#else
+    phases = "labels";
+#endif
+    if (phases == "labels")
+      spdlog::warn("no models in {}: phases from the takes' labels", models.string());
+  }
+  pipeline::ProviderFactory factory;
+  if (phases == "labels") {
+    factory = [](const dataset::Take& take,
+                 const dataset::Scene&) -> std::unique_ptr<pipeline::PhaseProvider> {
+      if (!take.labels)
+        throw FileError((take.dir / "labels.csv").string(), "", "missing (--phases labels)");
+      return std::make_unique<pipeline::LabelPhaseProvider>(*take.labels);
+    };
+  } else if (phases == "cascade") {
+#ifdef POINTING_HAVE_CASCADE
+    pipeline::CascadePhaseProvider probe(models);  // fail early on bad model files
+    factory = [models](const dataset::Take&,
+                       const dataset::Scene& scene) -> std::unique_ptr<pipeline::PhaseProvider> {
+      return std::make_unique<pipeline::CascadePhaseProvider>(models, scene);
+    };
+#else
+    throw std::invalid_argument("--phases cascade: built without src/hmm");
+#endif
+  } else {
+    throw std::invalid_argument("--phases must be cascade, labels or auto, not '" + phases + "'");
+  }
+
+  const Input input = ReadInput(vm);
+  const bool evaluate_to_stdout = vm.count("evaluate") && vm["evaluate"].as<std::string>() == "-";
+  std::unique_ptr<pipeline::EventSink> sink;
+  if (vm.count("events")) {
+    sink = pipeline::OpenSink(vm["events"].as<std::string>());
+  } else if (!evaluate_to_stdout) {
+    sink = pipeline::OpenSink("stdout");
+  }
+
+  std::unique_ptr<pipeline::TraceWriter> trace;
+  if (vm.count("trace")) {
+    if (input.takes.size() != 1) throw std::invalid_argument("--trace needs exactly one take");
+    trace = std::make_unique<pipeline::TraceWriter>(vm["trace"].as<std::string>());
+  }
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  pipeline::EvaluationOptions eval_options;
+  eval_options.recognizer = options;
+  pipeline::EvaluationReport report;
+  pipeline::EventCounts totals;
+  std::int64_t frames = 0;
+  const bool many = input.takes.size() > 1;
+  for (std::size_t k = 0; k < input.takes.size() && !g_stop; ++k) {
+    const dataset::Take& take = input.takes[k];
+    const dataset::Scene& scene = input.scenes[k];
+    if (phases == "labels" && !take.labels) {
+      spdlog::warn("{}: no labels.csv, skipped (--phases labels)", take.dir.string());
+      continue;
+    }
+    if (vm.count("evaluate") && !pipeline::EvaluateTake(take, scene, factory, eval_options, report))
+      spdlog::warn("{}: no labels.csv, not evaluated", take.dir.string());
+    pipeline::Recognizer recognizer(scene, factory(take, scene), options);
+    for (const auto& row : take.tracks) {
+      if (g_stop) break;
+      const auto& frame = recognizer.Process(row);
+      ++frames;
+      if (trace) trace->Write(frame);
+      if (!sink) continue;
+      for (const auto& e : frame.events) {
+        nlohmann::json j = pipeline::ToJson(e, recognizer.X_robot_camera());
+        if (many) j["take"] = take.subject + "/" + take.name;
+        sink->Write(j);
+      }
+    }
+    const auto s = recognizer.summary();
+    totals.phase += s.events.phase;
+    totals.target_selected += s.events.target_selected;
+    totals.guidance += s.events.guidance;
+    totals.cursor += s.events.cursor;
+    totals.gestures += s.events.gestures;
+    spdlog::info("{}/{}: {}", take.subject, take.name, s.BriefReport());
+  }
+  spdlog::info(
+      "{} takes, {} frames; events: {} phase, {} target_selected, {} guidance, {} cursor{}",
+      input.takes.size(), frames, totals.phase, totals.target_selected, totals.guidance,
+      totals.cursor, g_stop ? " (stopped by signal)" : "");
+  if (sink)
+    spdlog::info("sink {}: {} written, {} dropped", sink->destination(), sink->stats().written,
+                 sink->stats().dropped);
+  if (vm.count("evaluate")) {
+    const std::string text = report.ToJson().dump(2) + "\n";
+    if (evaluate_to_stdout) {
+      std::cout << text;
+    } else {
+      std::ofstream out(vm["evaluate"].as<std::string>());
+      if (!out) throw FileError(vm["evaluate"].as<std::string>(), "", "cannot write the report");
+      out << text;
+    }
+  }
+  return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return pointing::RunCli("pointing-recognize", argc, argv, Run); }

@@ -29,6 +29,7 @@
 #include "capture/depth.h"
 #include "capture/stereo_source.h"
 #include "common/check.h"
+#include "common/cli.h"
 #include "common/stats.h"
 #include "dataset/io.h"
 #include "pipeline/cascade_provider.h"
@@ -395,11 +396,4 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "pointing-robot: " << e.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return pointing::RunCli("pointing-robot", argc, argv, Run); }

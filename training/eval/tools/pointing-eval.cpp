@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "common/check.h"
+#include "common/cli.h"
 #include "dataset/io.h"
 #include "eval/evaluate.h"
 #include "eval/report.h"
@@ -17,7 +18,9 @@
 
 namespace po = boost::program_options;
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-eval"));
   std::string data, report, models, default_estimator;
   pointing::eval::EvalOptions options;
@@ -38,56 +41,52 @@ int main(int argc, char** argv) {
       "python", po::value<std::string>(),
       "Python interpreter for plots.py (default /usr/bin/python3)")(
       "quiet,q", po::bool_switch(&quiet), "warnings and errors only on stderr");
-  try {
-    po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    if (data.empty() || report.empty()) {
-      std::cerr << "pointing-eval: --data and --report are required (see --help)\n";
-      return 2;
-    }
-    if (quiet) spdlog::set_level(spdlog::level::warn);
-    options.default_estimator = default_estimator;
-    std::string why;
-    if (!options.IsValid(&why)) {
-      std::cerr << "pointing-eval: " << why << "\n";
-      return 2;
-    }
-    std::string command_line = "pointing-eval";
-    for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
-
-    const pointing::dataset::Dataset dataset = pointing::dataset::ReadDataset(data);
-    spdlog::info("read {} takes of {} subjects from {}", dataset.takes.size(),
-                 dataset.Subjects().size(), data);
-    pointing::eval::EvalSummary summary;
-    if (models.empty()) {
-      summary = pointing::eval::CrossValidate(
-          dataset, pointing::eval::MakeTrainer(options.training), options);
-    } else {
-      summary =
-          pointing::eval::ScoreModels(dataset, pointing::training::LoadModels(models), options);
-    }
-    for (const auto& w : summary.warnings) spdlog::warn("{}", w);
-    pointing::eval::ReportOptions report_options;
-    report_options.plots = !no_plots;
-    if (vm.count("python")) report_options.python = vm["python"].as<std::string>();
-    pointing::eval::WriteReport(report, summary, options, command_line, report_options);
-    // SEPO's accuracy study when the dataset has SEPO takes (docs/sepo.md); null otherwise.
-    const auto sepo = pointing::eval::AddSepoToReport(report, dataset, summary, options);
-    spdlog::info("{}", summary.BriefReport());
-    spdlog::info("wrote {}/report.json and report.md", report);
-    auto json = pointing::eval::ReportToJson(summary, options);
-    if (!sepo.is_null()) json["sepo"] = sepo;
-    std::cout << json.dump(2) << "\n";
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
     return 0;
-  } catch (const po::error& e) {
-    std::cerr << "pointing-eval: " << e.what() << " (see --help)\n";
-  } catch (const std::exception& e) {
-    std::cerr << "pointing-eval: " << e.what() << "\n";
   }
-  return 2;
+  if (data.empty() || report.empty()) {
+    std::cerr << "pointing-eval: --data and --report are required (see --help)\n";
+    return 2;
+  }
+  if (quiet) spdlog::set_level(spdlog::level::warn);
+  options.default_estimator = default_estimator;
+  std::string why;
+  if (!options.IsValid(&why)) {
+    std::cerr << "pointing-eval: " << why << "\n";
+    return 2;
+  }
+  std::string command_line = "pointing-eval";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+
+  const pointing::dataset::Dataset dataset = pointing::dataset::ReadDataset(data);
+  spdlog::info("read {} takes of {} subjects from {}", dataset.takes.size(),
+               dataset.Subjects().size(), data);
+  pointing::eval::EvalSummary summary;
+  if (models.empty()) {
+    summary = pointing::eval::CrossValidate(dataset, pointing::eval::MakeTrainer(options.training),
+                                            options);
+  } else {
+    summary = pointing::eval::ScoreModels(dataset, pointing::training::LoadModels(models), options);
+  }
+  for (const auto& w : summary.warnings) spdlog::warn("{}", w);
+  pointing::eval::ReportOptions report_options;
+  report_options.plots = !no_plots;
+  if (vm.count("python")) report_options.python = vm["python"].as<std::string>();
+  pointing::eval::WriteReport(report, summary, options, command_line, report_options);
+  // SEPO's accuracy study when the dataset has SEPO takes (docs/sepo.md); null otherwise.
+  const auto sepo = pointing::eval::AddSepoToReport(report, dataset, summary, options);
+  spdlog::info("{}", summary.BriefReport());
+  spdlog::info("wrote {}/report.json and report.md", report);
+  auto json = pointing::eval::ReportToJson(summary, options);
+  if (!sepo.is_null()) json["sepo"] = sepo;
+  std::cout << json.dump(2) << "\n";
+  return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return pointing::RunCli("pointing-eval", argc, argv, Run); }
