@@ -44,7 +44,7 @@ void BodyEstimator::Reset() {
   last_time_s_ = 0.0;
 }
 
-std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame) {
+std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool advance) {
   const auto head = Finite(frame.head_camera);
   const auto left_s = Finite(frame.left_shoulder_camera);
   const auto right_s = Finite(frame.right_shoulder_camera);
@@ -61,16 +61,18 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame) {
     const double h_head = (*head - *options_.floor_point_camera).dot(up);
     const double measured = std::clamp(h_head / options_.face_height_ratio, options_.min_height_m,
                                        options_.max_height_m);
-    if (!height_m_) {
+    if (!advance) {
+      height = height_m_.value_or(measured);
+    } else if (!height_m_) {
       height_m_ = measured;
     } else {
       const double dt = std::clamp(frame.time_s - last_time_s_, 0.0, 1.0);
       const double alpha = 1.0 - std::exp(-dt / std::max(1e-3, options_.height_time_constant_s));
       *height_m_ += alpha * (measured - *height_m_);
     }
-    height = *height_m_;
+    if (advance) height = *height_m_;
   }
-  last_time_s_ = frame.time_s;
+  if (advance) last_time_s_ = frame.time_s;
 
   // Facing: from the shoulder line when both shoulders are seen, else towards the camera.
   Eigen::Vector3d forward;
@@ -109,32 +111,36 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame) {
   // Pointing hand: the one raised further from straight down, with hysteresis.
   const auto left_h = Finite(frame.left_hand_camera);
   const auto right_h = Finite(frame.right_hand_camera);
-  if (left_h && right_h) {
+  Hand hand_choice = hand_;
+  if (!advance) {
+    // held: the hand chosen on the last advancing frame
+  } else if (left_h && right_h) {
     const double a_left = AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up);
     const double a_right = AngleFromDownDeg(*right_h - shoulder_of(Hand::kRight), up);
-    if (hand_ == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
-      hand_ = Hand::kLeft;
-    if (hand_ == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
-      hand_ = Hand::kRight;
+    if (hand_choice == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
+      hand_choice = Hand::kLeft;
+    if (hand_choice == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
+      hand_choice = Hand::kRight;
   } else if (left_h && !right_h &&
              AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up) >=
                  options_.single_hand_switch_deg) {
-    hand_ = Hand::kLeft;
+    hand_choice = Hand::kLeft;
   } else if (right_h && !left_h &&
              AngleFromDownDeg(*right_h - shoulder_of(Hand::kRight), up) >=
                  options_.single_hand_switch_deg) {
-    hand_ = Hand::kRight;
+    hand_choice = Hand::kRight;
   }
-  est.pointing_hand = hand_;
+  if (advance) hand_ = hand_choice;
+  est.pointing_hand = hand_choice;
   est.left_shoulder_camera = shoulder_of(Hand::kLeft);
   est.right_shoulder_camera = shoulder_of(Hand::kRight);
-  est.shoulder_camera = shoulder_of(hand_);
-  est.shoulder_observed = static_cast<bool>(hand_ == Hand::kLeft ? left_s : right_s);
-  const auto& hand = hand_ == Hand::kLeft ? left_h : right_h;
+  est.shoulder_camera = shoulder_of(hand_choice);
+  est.shoulder_observed = static_cast<bool>(hand_choice == Hand::kLeft ? left_s : right_s);
+  const auto& hand = hand_choice == Hand::kLeft ? left_h : right_h;
   est.hand_observed = static_cast<bool>(hand);
   if (hand) est.hand_camera = *hand;
   est.camera_R_arm = est.camera_R_body;
-  if (hand_ == Hand::kLeft) est.camera_R_arm.col(0) = -right;
+  if (hand_choice == Hand::kLeft) est.camera_R_arm.col(0) = -right;
   return est;
 }
 

@@ -85,8 +85,10 @@ class BodyEstimator {
  public:
   explicit BodyEstimator(const BodyOptions& options = {});
   void Reset();
-  /// nullopt when the frame has no usable head (nothing to centre the body on).
-  std::optional<BodyEstimate> Update(const BodyFrame& frame);
+  /// nullopt when the frame has no usable head (nothing to centre the body on). advance = false:
+  /// the estimate of this frame with the state (height filter, pointing hand) held, so that the
+  /// state moves only on the frames the caller chooses (the cascade's model-rate ticks).
+  std::optional<BodyEstimate> Update(const BodyFrame& frame, bool advance = true);
   const BodyOptions& options() const { return options_; }
 
  private:

@@ -46,11 +46,30 @@ void Cascade::Reset() {
   last_ = CascadeOutput{};
   last_hand_time_s_.reset();
   next_tick_s_.reset();
+  next_body_tick_s_.reset();
   last_step_.reset();
 }
 
+namespace {
+
+/// The model clock: ticks at whole multiples of period_s (absolute time, so cameras at 10, 30 or
+/// 50 frames/s tick on the same instants). True when `time_s` is the first frame at or after the
+/// tick `*next_s`, which then moves to the next tick after time_s.
+bool ModelTick(double time_s, double period_s, std::optional<double>* next_s) {
+  const double slack = 1e-3 * period_s;  // timestamps written with finite precision
+  if (*next_s && time_s < **next_s - slack) return false;
+  *next_s = (std::floor((time_s + slack) / period_s) + 1.0) * period_s;
+  return true;
+}
+
+}  // namespace
+
 CascadeOutput Cascade::Process(const BodyFrame& frame) {
-  const std::optional<BodyEstimate> body = body_.Update(frame);
+  // The body estimator's state (height filter, pointing hand) also moves at the model rate.
+  const double period = 1.0 / window_options_.model_fps;
+  const bool body_tick = !options_.model_rate_stages || !std::isfinite(frame.time_s) ||
+                         ModelTick(frame.time_s, period, &next_body_tick_s_);
+  const std::optional<BodyEstimate> body = body_.Update(frame, body_tick);
   if (!body || !body->hand_observed || !frame.head_camera || !frame.head_camera->allFinite() ||
       !std::isfinite(frame.time_s)) {
     CascadeOutput out;
@@ -81,14 +100,8 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     last_step_.reset();
   }
   last_hand_time_s_ = frame.time_s;
-  const double period = 1.0 / window_options_.model_fps;
-  const double slack = 1e-3 * period;  // timestamps written with finite precision
-  const bool tick = !options_.model_rate_stages || !last_step_ || !next_tick_s_ ||
-                    frame.time_s >= *next_tick_s_ - slack;
-  if (tick) {
-    if (!next_tick_s_) next_tick_s_ = frame.time_s;
-    while (*next_tick_s_ <= frame.time_s + slack) *next_tick_s_ += period;
-  }
+  bool tick = ModelTick(frame.time_s, period, &next_tick_s_);
+  tick = tick || !options_.model_rate_stages || !last_step_;
 
   const Eigen::Vector3d& head = *frame.head_camera;
   const double radius = body->arm_length_m;

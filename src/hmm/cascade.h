@@ -27,10 +27,11 @@ struct CascadeOptions {
   BodyOptions body;
   /// After this long without the pointing hand, stage 1 and the window start afresh, seconds.
   double reset_after_s = 1.0;
-  /// Run stage 1 and stage 2 on the model's time grid (every 1 / model_fps seconds, on the first
-  /// frame at or after each tick) and carry their state on the frames in between, so 30 or 50
-  /// frames/s input sees the same filter dynamics as the 10 frames/s training data. false:
-  /// stage 1 steps on every frame (the window is still resampled).
+  /// Run stage 1, stage 2 and the body estimator's state (height filter, pointing hand) on the
+  /// model's clock (ticks at whole multiples of 1 / model_fps seconds, on the first frame at or
+  /// after each tick) and carry their state on the frames in between, so 30 or 50 frames/s input
+  /// sees the same dynamics as the 10 frames/s training data and ticks on the same instants.
+  /// false: every frame steps (the window is still resampled).
   bool model_rate_stages = true;
 };
 
@@ -76,7 +77,8 @@ class Cascade {
   SpottingOptions window_options_;
   CascadeOutput last_;
   std::optional<double> last_hand_time_s_;
-  std::optional<double> next_tick_s_;
+  std::optional<double> next_tick_s_;       // model clock of stages 1 and 2
+  std::optional<double> next_body_tick_s_;  // model clock of the body estimator's state
   std::optional<HemisphereFilter::Step> last_step_;
 };
 

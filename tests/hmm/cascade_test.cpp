@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace pointing::hmm {
 namespace {
@@ -77,6 +78,47 @@ TEST(Cascade, MappedHandLiesOnTheShoulderSphere) {
     EXPECT_NEAR((*out.mapped_hand_posterior_camera - out.body->shoulder_camera).norm(),
                 out.body->arm_length_m, 1e-9);
   }
+}
+
+// Issue 4 (frame rate): with model_rate_stages (default) the body state, stage 1 and the window
+// move only on the model's 10 Hz clock, so a 30 frames/s camera gives exactly the 10 frames/s
+// outputs at the instants both see, whatever the frames in between hold (here: a raised left
+// hand that would take over, and a crouching head that would pull the height filter).
+TEST(Cascade, ThirtyFramesPerSecondGiveTheTenFramesPerSecondOutputsAtSharedInstants) {
+  auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
+  CascadeOptions options;
+  options.body.floor_point_camera = Eigen::Vector3d(0, 1.2, 3);
+  options.body.floor_normal_camera = Eigen::Vector3d(0, -1, 0);
+  auto frame_at = [](double t) {  // the right hand sweeps up, the head sways
+    BodyFrame f = Person(t, Eigen::Vector3d(-0.3, 0.3 - 0.4 * std::sin(t), 2.9 - 0.2 * t));
+    f.head_camera->y() += 0.02 * std::sin(7 * t);
+    return f;
+  };
+  Cascade at10(stage1, nullptr, options), at30(stage1, nullptr, options);
+  std::vector<CascadeOutput> out10, out30;
+  for (int k = 0; k < 40; ++k) out10.push_back(at10.Process(frame_at(k / 10.0)));
+  for (int k = 0; k < 120; ++k) {
+    BodyFrame f = frame_at(k / 30.0);
+    if (k % 3 != 0) {
+      f.left_hand_camera = Eigen::Vector3d(0.35, -0.5, 2.6);  // raised high
+      f.head_camera->y() += 0.3;                              // crouching
+    }
+    out30.push_back(at30.Process(f));
+  }
+  for (int k = 0; k < 40; ++k) {
+    const CascadeOutput &a = out10[k], &b = out30[3 * k];
+    ASSERT_TRUE(a.body && b.body && a.mapped_hand_camera && b.mapped_hand_camera) << k;
+    EXPECT_EQ(a.pointing_hand, b.pointing_hand) << k;
+    EXPECT_EQ(a.state, b.state) << k;
+    EXPECT_EQ(a.body->height_m, b.body->height_m) << k;
+    EXPECT_EQ(*a.mapped_hand_posterior_camera, *b.mapped_hand_posterior_camera) << k;
+    ASSERT_EQ(a.window.has_value(), b.window.has_value()) << k;
+    if (a.window) {
+      EXPECT_EQ(*a.window, *b.window) << k;
+    }
+  }
+  // Between the ticks the held state is used: the raised left hand did not take over.
+  EXPECT_EQ(out30[1].pointing_hand, Hand::kRight);
 }
 
 }  // namespace
