@@ -4,7 +4,8 @@
 add_library(pointing_training STATIC training.cpp)
 add_library(pointing::training ALIAS pointing_training)
 target_include_directories(pointing_training PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pointing_training PUBLIC pointing::hmm pointing::dataset Eigen3::Eigen)
+target_link_libraries(pointing_training PUBLIC pointing::hmm pointing::dataset Eigen3::Eigen
+  PRIVATE pointing::pipeline)  # the tracks.csv -> cascade adapter (pipeline/cascade_provider.h)
 
 add_executable(pointing-train pointing_train.cpp)
 target_link_libraries(pointing-train PRIVATE pointing::training Boost::program_options

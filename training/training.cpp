@@ -13,14 +13,10 @@
 
 #include "common/check.h"
 #include "hmm/model_io.h"
+#include "pipeline/cascade_provider.h"
 
 namespace pointing::training {
 namespace {
-
-std::optional<Eigen::Vector3d> Copy(const dataset::OptionalPoint& p) {
-  if (p && p->allFinite()) return *p;
-  return std::nullopt;
-}
 
 std::unordered_map<std::int64_t, const dataset::LabelRow*> LabelsByFrame(
     const dataset::Take& take) {
@@ -49,19 +45,6 @@ std::optional<Eigen::Vector3d> ExitPoint(const Eigen::Vector3d& head, const Eige
 
 }  // namespace
 
-hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row) {
-  hmm::BodyFrame f;
-  f.time_s = row.time_s;
-  f.head_camera = Copy(row.head);
-  f.left_hand_camera = Copy(row.left_hand);
-  f.right_hand_camera = Copy(row.right_hand);
-  f.left_shoulder_camera = Copy(row.left_shoulder);
-  f.right_shoulder_camera = Copy(row.right_shoulder);
-  f.left_elbow_camera = Copy(row.left_elbow);
-  f.right_elbow_camera = Copy(row.right_elbow);
-  return f;
-}
-
 hmm::Phase ToPhase(dataset::Phase phase) {
   return static_cast<hmm::Phase>(static_cast<int>(phase));
 }
@@ -79,10 +62,7 @@ hmm::Hand ToHand(dataset::Hand hand) {
 
 hmm::BodyOptions BodyOptionsFor(const dataset::Dataset& data, const dataset::Take& take,
                                 const TrainOptions& options) {
-  hmm::BodyOptions body = options.body;
-  const dataset::Scene& scene = data.SceneOf(take);
-  body.floor_point_camera = scene.floor_point;
-  body.floor_normal_camera = scene.floor_normal.normalized();
+  hmm::BodyOptions body = pipeline::BodyOptionsFor(data.SceneOf(take), options.body);
   if (take.meta) {
     if (options.use_meta_height && take.meta->height_m) body.height_m = take.meta->height_m;
     if (options.use_meta_handedness) body.handedness = ToHand(take.meta->handedness);
@@ -120,7 +100,7 @@ std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
   const hmm::HemisphereGrid grid;
   hmm::BodyEstimator estimator(body);
   for (const auto& row : take.tracks) {
-    const hmm::BodyFrame frame = ToBodyFrame(row);
+    const hmm::BodyFrame frame = pipeline::ToBodyFrame(row);
     const auto est = estimator.Update(frame);  // every row, so the height filter sees them all
     const auto it = labels.find(row.frame);
     if (!est || it == labels.end()) continue;
@@ -160,7 +140,7 @@ void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
   std::optional<dataset::Phase> previous;
   const double window_s = options.window_frames() / options.model_fps;
   for (const auto& row : take.tracks) {
-    hmm::CascadeOutput out = cascade.Process(ToBodyFrame(row));
+    hmm::CascadeOutput out = cascade.Process(pipeline::ToBodyFrame(row));
     const auto it = labels.find(row.frame);
     const std::optional<dataset::Phase> phase =
         it == labels.end() ? std::nullopt : std::optional(it->second->phase);
@@ -318,7 +298,7 @@ std::vector<hmm::CascadeOutput> RunCascade(const dataset::Dataset& data, const d
   std::vector<hmm::CascadeOutput> out;
   out.reserve(take.tracks.size());
   for (const auto& row : take.tracks) {
-    out.push_back(cascade.Process(ToBodyFrame(row)));
+    out.push_back(cascade.Process(pipeline::ToBodyFrame(row)));
     out.back().window.reset();  // keep memory small
   }
   return out;

@@ -62,12 +62,12 @@ struct TrainingSummary {
   std::string Report() const;
 };
 
-/// The hmm module's view of a tracks.csv row.
-hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row);
+/// dataset enums as hmm enums (a tracks.csv row as an hmm::BodyFrame: pipeline::ToBodyFrame).
 hmm::Phase ToPhase(dataset::Phase phase);
 hmm::Hand ToHand(dataset::Hand hand);
 
-/// Body options for one take: `base` plus the scene's floor (and meta facts when asked).
+/// Body options for one take: options.body plus the scene's floor (pipeline::BodyOptionsFor) and
+/// meta facts when asked.
 hmm::BodyOptions BodyOptionsFor(const dataset::Dataset& data, const dataset::Take& take,
                                 const TrainOptions& options);
 

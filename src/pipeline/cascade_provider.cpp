@@ -26,6 +26,11 @@ dataset::Hand ToDataset(hmm::Hand h) {
   return dataset::Hand::kNone;
 }
 
+std::optional<Eigen::Vector3d> Finite(const dataset::OptionalPoint& p) {
+  if (p && p->allFinite()) return *p;
+  return std::nullopt;
+}
+
 std::unique_ptr<hmm::Cascade> Load(const std::filesystem::path& dir,
                                    const hmm::CascadeOptions& options) {
   auto stage1 = std::make_shared<const hmm::HemisphereModel>(
@@ -37,9 +42,14 @@ std::unique_ptr<hmm::Cascade> Load(const std::filesystem::path& dir,
 
 }  // namespace
 
+hmm::BodyOptions BodyOptionsFor(const dataset::Scene& scene, hmm::BodyOptions base) {
+  base.floor_point_camera = scene.floor_point;
+  base.floor_normal_camera = scene.floor_normal.normalized();
+  return base;
+}
+
 hmm::CascadeOptions CascadeOptionsFor(const dataset::Scene& scene, hmm::CascadeOptions base) {
-  base.body.floor_point_camera = scene.floor_point;
-  base.body.floor_normal_camera = scene.floor_normal.normalized();
+  base.body = BodyOptionsFor(scene, base.body);
   return base;
 }
 
@@ -57,13 +67,13 @@ CascadePhaseProvider::~CascadePhaseProvider() = default;
 hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row) {
   hmm::BodyFrame frame;
   frame.time_s = row.time_s;
-  frame.head_camera = row.head;
-  frame.left_hand_camera = row.left_hand;
-  frame.right_hand_camera = row.right_hand;
-  frame.left_shoulder_camera = row.left_shoulder;
-  frame.right_shoulder_camera = row.right_shoulder;
-  frame.left_elbow_camera = row.left_elbow;
-  frame.right_elbow_camera = row.right_elbow;
+  frame.head_camera = Finite(row.head);
+  frame.left_hand_camera = Finite(row.left_hand);
+  frame.right_hand_camera = Finite(row.right_hand);
+  frame.left_shoulder_camera = Finite(row.left_shoulder);
+  frame.right_shoulder_camera = Finite(row.right_shoulder);
+  frame.left_elbow_camera = Finite(row.left_elbow);
+  frame.right_elbow_camera = Finite(row.right_elbow);
   return frame;
 }
 

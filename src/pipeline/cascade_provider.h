@@ -14,12 +14,16 @@
 namespace pointing::pipeline {
 
 /// `base` with the scene's floor (a point and the unit upward normal) as the body estimate's
-/// floor, the same as training::BodyOptionsFor gives the cascade in training and evaluation:
-/// the body height then comes from the head's height above that floor, and "up" is its normal.
-/// Without it the cascade assumes a level camera and a 1.70 m person.
+/// floor: the body height then comes from the head's height above that floor, and "up" is its
+/// normal. Without it the cascade assumes a level camera and a 1.70 m person. Training and
+/// evaluation use the same (training::BodyOptionsFor).
+hmm::BodyOptions BodyOptionsFor(const dataset::Scene& scene, hmm::BodyOptions base = {});
+
+/// `base` with BodyOptionsFor(scene, base.body).
 hmm::CascadeOptions CascadeOptionsFor(const dataset::Scene& scene, hmm::CascadeOptions base = {});
 
-/// The cascade's view of a tracks.csv row (the same as training::ToBodyFrame).
+/// The cascade's view of a tracks.csv row, online and in training; a point that is not finite
+/// counts as missing.
 hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row);
 
 class CascadePhaseProvider final : public PhaseProvider {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -55,9 +56,37 @@ TEST(CascadeOptionsFor, TakesTheScenesFloorWithAUnitNormal) {
   EXPECT_DOUBLE_EQ(o.reset_after_s, 2.5);  // the rest of `base` is kept
 }
 
+TEST(BodyOptionsFor, KeepsTheRestOfBase) {
+  dataset::Scene scene = ExampleScene();
+  scene.floor_normal = {0.0, -3.0, 0.0};
+  hmm::BodyOptions base;
+  base.height_m = 1.55;
+  const hmm::BodyOptions o = BodyOptionsFor(scene, base);
+  ASSERT_TRUE(o.floor_normal_camera);
+  EXPECT_TRUE(o.floor_normal_camera->isApprox(Eigen::Vector3d(0.0, -1.0, 0.0)));
+  ASSERT_TRUE(o.height_m);
+  EXPECT_DOUBLE_EQ(*o.height_m, 1.55);
+}
+
+TEST(ToBodyFrame, CopiesThePartsAndDropsPointsThatAreNotFinite) {
+  dataset::TrackRow row;
+  row.time_s = 1.25;
+  row.head = Eigen::Vector3d(0.1, -0.3, 2.0);
+  row.left_hand = Eigen::Vector3d(std::nan(""), 0.0, 1.5);
+  row.right_elbow = Eigen::Vector3d(0.2, 0.1, 1.8);
+  const hmm::BodyFrame f = ToBodyFrame(row);
+  EXPECT_DOUBLE_EQ(f.time_s, 1.25);
+  ASSERT_TRUE(f.head_camera && f.right_elbow_camera);
+  EXPECT_EQ(*f.head_camera, *row.head);
+  EXPECT_EQ(*f.right_elbow_camera, *row.right_elbow);
+  EXPECT_FALSE(f.left_hand_camera);
+  EXPECT_FALSE(f.right_hand_camera || f.left_shoulder_camera || f.right_shoulder_camera ||
+               f.left_elbow_camera);
+}
+
 // With the scene, the body height (hence the arm length, the hemisphere's radius) comes from
-// the head's height above the floor, as in training (training::BodyOptionsFor); without it the
-// default 1.70 m person is assumed.
+// the head's height above the floor, as in training (training::BodyOptionsFor calls
+// BodyOptionsFor); without it the default 1.70 m person is assumed.
 TEST(CascadePhaseProvider, SceneFloorSetsTheArmLength) {
   if (!std::filesystem::exists(kModels / "hemisphere.yml")) GTEST_SKIP() << "no models/ yet";
   const dataset::Scene scene = ExampleScene();  // floor y = 1.3 m; the head is at y = -0.35 m
