@@ -17,6 +17,7 @@
 #include "common/check.h"
 #include "common/cli.h"
 #include "dataset/io.h"
+#include "hmm/model_io.h"
 #include "training/training.h"
 
 namespace po = boost::program_options;
@@ -50,15 +51,13 @@ int Run(int argc, char** argv) {
       "stage-2 window length, seconds")(
       "stage2-input",
       po::value<std::string>(&input)->default_value(
-          options.spotting.input == pointing::hmm::SpottingInput::kPosterior ? "posterior"
-                                                                             : "state_mean"),
+          pointing::hmm::SpottingInputName(options.spotting.input)),
       "stage-1 output stage 2 is trained on: state_mean (eq. 3, the paper) or posterior")(
       "all-windows",
       "train stage 2 on every window labelled by its last frame, not only whole segments")(
       "decision",
       po::value<std::string>(&decision)->default_value(
-          options.spotting.decision == pointing::hmm::SpottingDecision::kNetwork ? "network"
-                                                                                 : "window"),
+          pointing::hmm::SpottingDecisionName(options.spotting.decision)),
       "phase decision: window (eq. 6, the paper) or network (the three HMMs joined and filtered)")(
       "emission-weight",
       po::value<double>(&options.spotting.network.emission_weight)
@@ -78,16 +77,14 @@ int Run(int argc, char** argv) {
     return 0;
   }
   po::notify(vm);
-  if (input == "posterior") {
-    options.spotting.input = pointing::hmm::SpottingInput::kPosterior;
-  } else if (input == "state_mean") {
-    options.spotting.input = pointing::hmm::SpottingInput::kStateMean;
+  if (const auto i = pointing::hmm::ParseSpottingInput(input)) {
+    options.spotting.input = *i;
   } else {
     throw po::error("--stage2-input must be state_mean or posterior, not '" + input + "'");
   }
-  if (decision == "network") {
-    options.spotting.decision = pointing::hmm::SpottingDecision::kNetwork;
-  } else if (decision != "window") {
+  if (const auto d = pointing::hmm::ParseSpottingDecision(decision)) {
+    options.spotting.decision = *d;
+  } else {
     throw po::error("--decision must be window or network, not '" + decision + "'");
   }
   if (vm.count("all-windows")) options.whole_windows_only = false;

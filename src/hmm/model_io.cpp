@@ -244,11 +244,27 @@ class Reader {
   std::filesystem::path file_;
 };
 
-const char* InputName(SpottingInput i) {
-  return i == SpottingInput::kPosterior ? "posterior" : "state_mean";
+}  // namespace
+
+const char* SpottingInputName(SpottingInput input) {
+  return input == SpottingInput::kPosterior ? "posterior" : "state_mean";
 }
 
-}  // namespace
+const char* SpottingDecisionName(SpottingDecision decision) {
+  return decision == SpottingDecision::kNetwork ? "network" : "window";
+}
+
+std::optional<SpottingInput> ParseSpottingInput(std::string_view name) {
+  for (SpottingInput i : {SpottingInput::kStateMean, SpottingInput::kPosterior})
+    if (name == SpottingInputName(i)) return i;
+  return std::nullopt;
+}
+
+std::optional<SpottingDecision> ParseSpottingDecision(std::string_view name) {
+  for (SpottingDecision d : {SpottingDecision::kWindow, SpottingDecision::kNetwork})
+    if (name == SpottingDecisionName(d)) return d;
+  return std::nullopt;
+}
 
 void SaveHmm(const std::filesystem::path& path, const Hmm& model) {
   POINTING_CHECK(model.states() > 0, "cannot save an empty HMM");
@@ -358,13 +374,12 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
   e << YAML::Key << "observed_hand" << YAML::Value << o.observed_hand;
   e << YAML::Key << "log_prior" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.log_prior[0]
     << o.log_prior[1] << o.log_prior[2] << YAML::EndSeq;
-  e << YAML::Key << "input" << YAML::Value << InputName(o.input);
+  e << YAML::Key << "input" << YAML::Value << SpottingInputName(o.input);
   e << YAML::Key << "model_fps" << YAML::Value << o.model_fps;
   e << YAML::Key << "window_s" << YAML::Value << o.window_s;
   e << YAML::Key << "window_frames" << YAML::Value << o.window_frames();
   e << YAML::Key << "covariance_floor" << YAML::Value << o.covariance_floor;
-  e << YAML::Key << "decision" << YAML::Value
-    << (o.decision == SpottingDecision::kNetwork ? "network" : "window");
+  e << YAML::Key << "decision" << YAML::Value << SpottingDecisionName(o.decision);
   e << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "mean_segment_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (double d : o.network.mean_segment_s) e << d;
@@ -396,10 +411,8 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   r.Version(root, "spotting_hmms");
   SpottingOptions o;
   const std::string input = r.String(r.Get(root, "input", ""), "input");
-  if (input == "state_mean") {
-    o.input = SpottingInput::kStateMean;
-  } else if (input == "posterior") {
-    o.input = SpottingInput::kPosterior;
+  if (const auto i = ParseSpottingInput(input)) {
+    o.input = *i;
   } else {
     r.Fail("input", "expected 'state_mean' or 'posterior', found '" + input + "'");
   }
@@ -419,10 +432,8 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   // decision and network are optional (files written before them decide by eq. 6).
   if (root["decision"]) {
     const std::string d = r.String(root["decision"], "decision");
-    if (d == "window") {
-      o.decision = SpottingDecision::kWindow;
-    } else if (d == "network") {
-      o.decision = SpottingDecision::kNetwork;
+    if (const auto decision = ParseSpottingDecision(d)) {
+      o.decision = *decision;
     } else {
       r.Fail("decision", "expected 'window' or 'network', found '" + d + "'");
     }

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string_view>
 
 #include "hmm/hemisphere.h"
 #include "hmm/hmm.h"
@@ -19,6 +21,14 @@ inline constexpr int kModelFormatVersion = 1;
 /// File names of a models directory (what pointing-train writes and the cascade loads).
 inline constexpr const char* kHemisphereFile = "hemisphere.yml";
 inline constexpr const char* kSpottingFile = "spotting.yml";
+
+/// The names of the spotting options' choices, as spotting.yml and pointing-train spell them:
+/// "state_mean" / "posterior" and "window" / "network".
+const char* SpottingInputName(SpottingInput input);
+const char* SpottingDecisionName(SpottingDecision decision);
+/// The choice a name above stands for; nullopt for any other string.
+std::optional<SpottingInput> ParseSpottingInput(std::string_view name);
+std::optional<SpottingDecision> ParseSpottingDecision(std::string_view name);
 
 /// A general HMM (kind: hmm).
 void SaveHmm(const std::filesystem::path& path, const Hmm& model);
