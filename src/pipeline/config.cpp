@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/check.h"
 
@@ -158,6 +159,16 @@ std::string ToYaml(const RecognizerOptions& o) {
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+RecognizerOptions ToolRecognizerOptions(const std::string& config_file,
+                                        const std::string& estimator) {
+  RecognizerOptions options;
+  if (!config_file.empty()) options = LoadRecognizerOptions(config_file);
+  if (!estimator.empty()) options.estimator = estimator;
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  return options;
 }
 
 }  // namespace pointing::pipeline

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include "common/check.h"
 
@@ -44,6 +45,22 @@ TEST_F(ConfigFile, PartialFileKeepsOtherDefaults) {
   EXPECT_EQ(o.estimator, RecognizerOptions{}.estimator);
   EXPECT_DOUBLE_EQ(o.events.stable_s, EventGeneratorOptions{}.stable_s);
   EXPECT_EQ(LoadRecognizerOptions(Write("")).estimator, "hmm_posterior");
+}
+
+// The tools' --config FILE then --estimator NAME.
+TEST_F(ConfigFile, ToolOptionsTakeTheFileThenTheEstimator) {
+  EXPECT_EQ(ToYaml(ToolRecognizerOptions("", "")), ToYaml(RecognizerOptions{}));
+  EXPECT_EQ(ToolRecognizerOptions("", "head_hand").estimator, "head_hand");
+  const std::string file =
+      Write("estimator: projection\ntask: {angular_tolerance_deg: 3}\n").string();
+  const RecognizerOptions from_file = ToolRecognizerOptions(file, "");
+  EXPECT_EQ(from_file.estimator, "projection");
+  EXPECT_DOUBLE_EQ(from_file.task.angular_tolerance_deg, 3.0);
+  const RecognizerOptions both = ToolRecognizerOptions(file, "head_hand");
+  EXPECT_EQ(both.estimator, "head_hand");
+  EXPECT_DOUBLE_EQ(both.task.angular_tolerance_deg, 3.0);
+  EXPECT_THROW(ToolRecognizerOptions("", "no_such_estimator"), std::invalid_argument);
+  EXPECT_THROW(ToolRecognizerOptions("/nonexistent/config.yml", ""), FileError);
 }
 
 void ExpectKeyError(const std::filesystem::path& path, const std::string& key,

@@ -100,11 +100,9 @@ int Run(int argc, char** argv) {
     std::cout << desc << "\n";
     return 0;
   }
-  pipeline::RecognizerOptions options;
-  if (vm.count("config")) options = pipeline::LoadRecognizerOptions(vm["config"].as<std::string>());
-  if (vm.count("estimator")) options.estimator = vm["estimator"].as<std::string>();
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const pipeline::RecognizerOptions options = pipeline::ToolRecognizerOptions(
+      vm.count("config") ? vm["config"].as<std::string>() : "",
+      vm.count("estimator") ? vm["estimator"].as<std::string>() : "");
   if (vm.count("print-config")) {
     std::cout << pipeline::ToYaml(options);
     return 0;

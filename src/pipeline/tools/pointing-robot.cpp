@@ -32,6 +32,7 @@
 #include "common/cli.h"
 #include "common/stats.h"
 #include "dataset/io.h"
+#include "hmm/body.h"
 #include "pipeline/cascade_provider.h"
 #include "pipeline/config.h"
 #include "pipeline/recognizer.h"
@@ -184,11 +185,9 @@ int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-robot"));
   spdlog::set_level(vm.count("verbose") ? spdlog::level::debug : spdlog::level::info);
 
-  pipeline::RecognizerOptions options;
-  if (vm.count("config")) options = pipeline::LoadRecognizerOptions(vm["config"].as<std::string>());
-  if (vm.count("estimator")) options.estimator = vm["estimator"].as<std::string>();
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const pipeline::RecognizerOptions options = pipeline::ToolRecognizerOptions(
+      vm.count("config") ? vm["config"].as<std::string>() : "",
+      vm.count("estimator") ? vm["estimator"].as<std::string>() : "");
   if (vm.count("print-config")) {
     std::cout << pipeline::ToYaml(options);
     return 0;
@@ -238,21 +237,26 @@ int Run(int argc, char** argv) {
   track::BodyTrackerOptions tracker_options;
   tracker_options.seed = vm["seed"].as<std::uint64_t>();
   track::BodyTracker tracker(camera, tracker_options);
-  pipeline::Recognizer recognizer(
-      scene,
-      std::make_unique<pipeline::CascadePhaseProvider>(vm["models"].as<std::string>(), scene),
-      options);
+  const std::string confirm = vm["confirm"].as<std::string>();
+  if (confirm != "none" && confirm != "raise-other-hand")
+    throw std::invalid_argument("--confirm must be none or raise-other-hand, not " + confirm);
+  hmm::CascadeOptions cascade_options;
+  // SEPO's protocol: a hand raised over the shoulder confirms; it is not the pointing hand.
+  if (confirm == "raise-other-hand")
+    cascade_options.body.confirming_raise_deg = hmm::kSepoConfirmingRaiseDeg;
+  pipeline::Recognizer recognizer(scene,
+                                  std::make_unique<pipeline::CascadePhaseProvider>(
+                                      vm["models"].as<std::string>(), scene, cascade_options),
+                                  options);
   auto sink = pipeline::OpenSink(vm["events"].as<std::string>());
   std::unique_ptr<pipeline::TraceWriter> trace;
   if (vm.count("trace"))
     trace = std::make_unique<pipeline::TraceWriter>(vm["trace"].as<std::string>());
   std::optional<sepo::SepoInterface> sepo_ui;  // --confirm raise-other-hand (docs/sepo.md)
-  if (const auto confirm = vm["confirm"].as<std::string>(); confirm == "raise-other-hand") {
+  if (confirm == "raise-other-hand") {
     // RGB-D frames carry depth images; the baseline is then only a placeholder.
     sepo_ui.emplace(sepo::StereoGeometry{camera.focal_px, camera.cx, camera.cy,
                                          camera.baseline_m > 0 ? camera.baseline_m : 1.0});
-  } else if (confirm != "none") {
-    throw std::invalid_argument("--confirm must be none or raise-other-hand, not " + confirm);
   }
   cv::Mat sepo_depth;
   spdlog::info("{} -> {} ({}x{}, f={:.0f} px, baseline {:.3f} m, {} objects, estimator {})",
