@@ -2,25 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include "synthetic.h"
+
 namespace pointing::pipeline {
 namespace {
 
 using dataset::Phase;
 using dataset::Task;
 
+// The example scene with a plant on the floor and no camera pose.
 dataset::Scene TestScene() {
-  dataset::Scene s;
-  dataset::SceneObject tv;
-  tv.id = "tv";
-  tv.kind = dataset::SceneObject::Kind::kScreen;
-  tv.center = {1.6, 0.0, 0.8};
-  tv.size = {0.9, 0.55, 0.05};
-  s.objects.push_back(tv);
-  dataset::SceneObject frame;
-  frame.id = "picture_frame";
-  frame.center = {-2.2, -0.5, 2.0};
-  frame.size = {0.03, 0.3, 0.4};
-  s.objects.push_back(frame);
+  dataset::Scene s = ExampleScene();
+  s.camera_pose.reset();
   dataset::SceneObject plant;
   plant.id = "plant";
   plant.center = {-1.0, 0.8, 4.0};
