@@ -19,4 +19,13 @@ std::optional<double> Quantile(std::vector<double> values, double q) {
   return values[index];
 }
 
+std::optional<double> Median(std::vector<double> values) {
+  if (values.empty()) return std::nullopt;
+  const std::size_t mid = values.size() / 2;
+  const auto upper = values.begin() + static_cast<std::ptrdiff_t>(mid);
+  std::nth_element(values.begin(), upper, values.end());
+  if (values.size() % 2 == 1) return *upper;
+  return 0.5 * (*upper + *std::max_element(values.begin(), upper));
+}
+
 }  // namespace pointing

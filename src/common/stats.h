@@ -12,4 +12,8 @@ namespace pointing {
 /// @throws std::invalid_argument unless 0 <= q <= 1.
 std::optional<double> Quantile(std::vector<double> values, double q);
 
+/// Median of `values`: the middle value, or the mean of the two middle values for an even count
+/// (numpy.median). nullopt for an empty sample.
+std::optional<double> Median(std::vector<double> values);
+
 }  // namespace pointing

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "common/stats.h"
 #include "direction/task.h"
 
 namespace pointing::pipeline {
@@ -15,15 +16,7 @@ std::optional<double> Sample::Mean() const {
   return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
 
-std::optional<double> Sample::Median() const {
-  if (values.empty()) return std::nullopt;
-  std::vector<double> v = values;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  if (v.size() % 2) return v[mid];
-  const double upper = v[mid];
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
+std::optional<double> Sample::Median() const { return pointing::Median(values); }
 
 std::optional<double> EstimatorScores::TargetSelectionRate() const {
   if (target_frames == 0) return std::nullopt;

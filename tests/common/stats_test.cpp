@@ -46,5 +46,14 @@ TEST(Quantile, RejectsQOutsideZeroToOne) {
   EXPECT_THROW(Quantile({1.0}, 1.5), std::invalid_argument);
 }
 
+// numpy.median by hand: {3, 1, 2} -> 2; {4, 1, 3, 2} -> (2 + 3) / 2 = 2.5; {7} -> 7.
+TEST(Median, MiddleValueOrMeanOfTheTwoMiddleValues) {
+  EXPECT_EQ(*Median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(*Median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_EQ(*Median({7.0}), 7.0);
+  EXPECT_EQ(*Median({-1.0, 5.0, 5.0, 100.0}), 5.0);
+  EXPECT_FALSE(Median({}).has_value());
+}
+
 }  // namespace
 }  // namespace pointing

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/check.h"
+#include "common/stats.h"
 
 namespace pointing::eval {
 namespace {
@@ -28,13 +29,6 @@ struct Mean {
 std::optional<double> Fraction(std::int64_t hits, std::int64_t total) {
   if (total <= 0) return std::nullopt;
   return static_cast<double>(hits) / static_cast<double>(total);
-}
-
-std::optional<double> Median(std::vector<double> values) {
-  if (values.empty()) return std::nullopt;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 int ScaleIndex(dataset::Scale scale) {
@@ -185,7 +179,7 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
   m.cursor_frames = cursor.n;
   m.guidance_error_m = guidance.Value();
   m.guidance_frames = guidance.n;
-  m.delay_s = Median(delays);
+  m.delay_s = pointing::Median(delays);
   m.hand_accuracy = Fraction(hand_hits, hand_frames);
   return m;
 }
