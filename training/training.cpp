@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "common/check.h"
+#include "hmm/body.h"
 #include "hmm/model_io.h"
 #include "pipeline/cascade_provider.h"
 
@@ -66,6 +67,10 @@ hmm::BodyOptions BodyOptionsFor(const dataset::Dataset& data, const dataset::Tak
   if (take.meta) {
     if (options.use_meta_height && take.meta->height_m) body.height_m = take.meta->height_m;
     if (options.use_meta_handedness) body.handedness = ToHand(take.meta->handedness);
+    // SEPO's protocol: the other hand raised over the shoulder confirms (docs/dataset-format.md).
+    if (const auto it = take.meta->extra.find("confirm");
+        it != take.meta->extra.end() && it->second == "raise-other-hand")
+      body.confirming_raise_deg = hmm::kSepoConfirmingRaiseDeg;
   }
   return body;
 }

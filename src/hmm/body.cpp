@@ -117,10 +117,15 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
   } else if (left_h && right_h) {
     const double a_left = AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up);
     const double a_right = AngleFromDownDeg(*right_h - shoulder_of(Hand::kRight), up);
-    if (hand_choice == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
-      hand_choice = Hand::kLeft;
-    if (hand_choice == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
-      hand_choice = Hand::kRight;
+    const double confirm = options_.confirming_raise_deg;
+    if (confirm > 0 && (a_left > confirm) != (a_right > confirm)) {
+      hand_choice = a_left > confirm ? Hand::kRight : Hand::kLeft;  // the other one confirms
+    } else {
+      if (hand_choice == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
+        hand_choice = Hand::kLeft;
+      if (hand_choice == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
+        hand_choice = Hand::kRight;
+    }
   } else if (left_h && !right_h &&
              AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up) >=
                  options_.single_hand_switch_deg) {

@@ -55,7 +55,17 @@ struct BodyOptions {
   /// straight down, degrees: the pointing hand is often the one out of view (pointing sideways
   /// past the image border), and a resting hand must not take over then.
   double single_hand_switch_deg = 45.0;
+  /// SEPO's confirmation protocol (the other hand raised "over her shoulder" while pointing;
+  /// `pointing-robot --confirm raise-other-hand`, SEPO takes): with both hands seen and only
+  /// one raised more than this from straight down, that one is confirming and the other is the
+  /// pointing hand. Degrees; 0 = off (default: the more raised hand points). 110: above the
+  /// shoulder with a margin; SEPO's pointing arms stay below ~100 deg (wall poster at eye level).
+  double confirming_raise_deg = 0.0;
 };
+
+/// BodyOptions::confirming_raise_deg under SEPO's protocol (`--confirm raise-other-hand`, takes
+/// whose meta.yml says `confirm: raise-other-hand`), degrees.
+inline constexpr double kSepoConfirmingRaiseDeg = 110.0;
 
 struct BodyEstimate {
   Hand pointing_hand = Hand::kRight;

@@ -532,6 +532,7 @@ SimulationSummary WriteSepoDataset(const std::filesystem::path& root,
         SimulatedTake simulated = simulator.Simulate(sepo.script);
         dataset::Take take = simulated.take;
         take.meta->extra["session"] = "sepo";
+        take.meta->extra["confirm"] = "raise-other-hand";  // the protocol the people follow
         take.meta->extra["sepo_scenario"] = std::string(ToString(scenario));
         take.dir = root / take.subject / take.name;
         std::filesystem::create_directories(take.dir);

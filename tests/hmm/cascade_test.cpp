@@ -40,6 +40,25 @@ TEST(BodyEstimator, PicksTheRaisedHandWithHysteresis) {
   EXPECT_NEAR(mirrored.col(0).x(), 1.0, 1e-9);  // outward for the left arm = camera +x
 }
 
+// SEPO's protocol: the other hand raised over the shoulder confirms and does not take over.
+TEST(BodyEstimator, UnderSepoTheConfirmingRaisedHandIsNotThePointingHand) {
+  BodyFrame f = Person(0.0, Eigen::Vector3d(-0.35, 0.0, 2.5));  // right arm pointing forward-down
+  f.left_hand_camera = Eigen::Vector3d(0.3, -0.75, 3.0);        // left hand high over the head
+  BodyEstimator plain;
+  EXPECT_EQ(plain.Update(f)->pointing_hand, Hand::kLeft);  // the more raised hand
+  BodyOptions o;
+  o.confirming_raise_deg = kSepoConfirmingRaiseDeg;
+  BodyEstimator sepo(o);
+  o.handedness = Hand::kLeft;
+  BodyEstimator sepo_left_prior(o);
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  EXPECT_EQ(sepo_left_prior.Update(f)->pointing_hand, Hand::kRight);
+  // Without a raise the ordinary rule holds: the left hand pointing forward takes over.
+  f.left_hand_camera = Eigen::Vector3d(0.35, -0.2, 2.3);
+  f.right_hand_camera = Eigen::Vector3d(-0.2, 0.45, 3.05);  // hanging
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kLeft);
+}
+
 TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
   Cascade c(stage1, nullptr);
