@@ -118,8 +118,13 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
     const double a_left = AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up);
     const double a_right = AngleFromDownDeg(*right_h - shoulder_of(Hand::kRight), up);
     const double confirm = options_.confirming_raise_deg;
-    if (confirm > 0 && (a_left > confirm) != (a_right > confirm)) {
-      hand_choice = a_left > confirm ? Hand::kRight : Hand::kLeft;  // the other one confirms
+    const bool left_up = confirm > 0 && a_left > confirm,
+               right_up = confirm > 0 && a_right > confirm;
+    if (left_up && right_up) {
+      // pointing high and confirming: hold the hand chosen before the raise
+    } else if ((left_up || right_up) &&
+               (left_up ? a_right : a_left) >= options_.confirming_pointing_min_deg) {
+      hand_choice = left_up ? Hand::kRight : Hand::kLeft;  // the raised one confirms
     } else {
       if (hand_choice == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
         hand_choice = Hand::kLeft;

@@ -56,11 +56,15 @@ struct BodyOptions {
   /// past the image border), and a resting hand must not take over then.
   double single_hand_switch_deg = 45.0;
   /// SEPO's confirmation protocol (the other hand raised "over her shoulder" while pointing;
-  /// `pointing-robot --confirm raise-other-hand`, SEPO takes): with both hands seen and only
-  /// one raised more than this from straight down, that one is confirming and the other is the
-  /// pointing hand. Degrees; 0 = off (default: the more raised hand points). 110: above the
-  /// shoulder with a margin; SEPO's pointing arms stay below ~100 deg (wall poster at eye level).
+  /// `pointing-robot --confirm raise-other-hand`, SEPO takes): with both hands seen, a hand
+  /// raised more than this from straight down confirms while the other one, raised at least
+  /// confirming_pointing_min_deg, points; with both above it the chosen hand is held. Degrees;
+  /// 0 = off (default: the more raised hand points). With it on, a hand above it with the other
+  /// one hanging is pointing high (the top of a wall poster), decided by the ordinary rule.
   double confirming_raise_deg = 0.0;
+  /// The other hand counts as pointing under confirming_raise_deg from this angle on, degrees
+  /// (a hanging arm is 5-15 deg from straight down; SEPO's floor pointing 30 deg and more).
+  double confirming_pointing_min_deg = 25.0;
 };
 
 /// BodyOptions::confirming_raise_deg under SEPO's protocol (`--confirm raise-other-hand`, takes

@@ -53,7 +53,13 @@ TEST(BodyEstimator, UnderSepoTheConfirmingRaisedHandIsNotThePointingHand) {
   BodyEstimator sepo_left_prior(o);
   EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
   EXPECT_EQ(sepo_left_prior.Update(f)->pointing_hand, Hand::kRight);
-  // Without a raise the ordinary rule holds: the left hand pointing forward takes over.
+  // Both over the shoulder (pointing high and confirming): the chosen hand is held.
+  f.right_hand_camera = Eigen::Vector3d(-0.3, -0.6, 2.6);
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  // One hand high, the other hanging: pointing high (a poster's top row), not a confirmation.
+  f.right_hand_camera = Eigen::Vector3d(-0.2, 0.45, 3.05);
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kLeft);
+  // Without a raise the ordinary rule holds: the left hand pointing forward is kept.
   f.left_hand_camera = Eigen::Vector3d(0.35, -0.2, 2.3);
   f.right_hand_camera = Eigen::Vector3d(-0.2, 0.45, 3.05);  // hanging
   EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kLeft);
