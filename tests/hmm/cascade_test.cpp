@@ -91,6 +91,20 @@ TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
   EXPECT_TRUE(out.window.has_value() && out.window->allFinite());
 }
 
+// A 10 frames/s camera's timestamps jitter (here +-20 ms): every frame is still a model tick.
+TEST(Cascade, TimestampJitterAtTheModelRateSkipsNoTick) {
+  auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
+  Cascade c(stage1, nullptr);
+  const double jitter_s[] = {0.0, -0.02, 0.015, -0.01, 0.02, -0.018, 0.005, 0.019, -0.02, 0.0};
+  int windows = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 100.0 + 0.1 * k + jitter_s[k % 10];
+    const CascadeOutput out = c.Process(Person(t, Eigen::Vector3d(-0.3, 0.1 - 0.01 * k, 2.7)));
+    if (k >= 10) windows += out.window.has_value();
+  }
+  EXPECT_EQ(windows, 30);
+}
+
 TEST(Cascade, MappedHandLiesOnTheShoulderSphere) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
   Cascade c(stage1, nullptr);
