@@ -42,11 +42,12 @@ FaceDetector::FaceDetector(const FaceDetectorOptions& options) : options_(option
   }
 }
 
-std::vector<cv::Rect> FaceDetector::DetectIn(const cv::Mat& gray, const cv::Rect& rect,
-                                             int min_size_px, int max_size_px) {
+const std::vector<cv::Rect>& FaceDetector::DetectIn(const cv::Mat& gray, const cv::Rect& rect,
+                                                    int min_size_px, int max_size_px) {
   POINTING_CHECK(gray.type() == CV_8UC1, "FaceDetector::DetectIn needs a CV_8UC1 image");
   const cv::Rect r = rect & cv::Rect(0, 0, gray.cols, gray.rows);
-  std::vector<cv::Rect> found;
+  std::vector<cv::Rect>& found = found_;
+  found.clear();
   if (r.width < 24 || r.height < 24) return found;
   double scale = 1.0;
   if (options_.min_face_px > 0 && min_size_px > 0 && min_size_px < options_.min_face_px) {
@@ -86,7 +87,7 @@ std::optional<FaceDetection> FaceDetector::Detect(const cv::Mat& gray, const Per
                        search_h + margin);
   const int min_px = static_cast<int>(options_.min_size_factor * face_px);
   const int max_px = static_cast<int>(std::ceil(options_.max_size_factor * face_px));
-  std::vector<cv::Rect> faces = DetectIn(gray, upper, min_px, max_px);
+  const std::vector<cv::Rect>& faces = DetectIn(gray, upper, min_px, max_px);
   FaceDetection detection;
   detection.candidates = static_cast<int>(faces.size());
   if (!faces.empty()) {

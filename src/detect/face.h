@@ -64,9 +64,10 @@ class FaceDetector {
                                       const StereoCamera& camera);
 
   /// Raw cascade detections inside `rect` of a grey image, in image pixels, for face boxes
-  /// between min_size_px and max_size_px (0 = unbounded).
-  std::vector<cv::Rect> DetectIn(const cv::Mat& gray, const cv::Rect& rect, int min_size_px,
-                                 int max_size_px);
+  /// between min_size_px and max_size_px (0 = unbounded). The detector's storage, valid until
+  /// the next call.
+  const std::vector<cv::Rect>& DetectIn(const cv::Mat& gray, const cv::Rect& rect, int min_size_px,
+                                        int max_size_px);
 
   const std::string& cascade_path() const { return path_; }
 
@@ -75,6 +76,7 @@ class FaceDetector {
   std::string path_;
   cv::CascadeClassifier cascade_;
   cv::Mat scaled_;
+  std::vector<cv::Rect> found_;
 };
 
 }  // namespace pointing::detect

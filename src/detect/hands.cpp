@@ -21,12 +21,15 @@ cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCame
          cv::Rect(0, 0, camera.width, camera.height);
 }
 
-std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& skin,
-                                          const PersonRegion& person,
-                                          const std::vector<cv::Rect>& exclude,
-                                          const StereoCamera& camera, DepthProvider* depth,
-                                          const std::vector<cv::Rect>& exclude_ellipses) {
-  std::vector<HandBlob> blobs;
+const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& skin,
+                                                 const PersonRegion& person,
+                                                 std::span<const cv::Rect> exclude,
+                                                 const StereoCamera& camera, DepthProvider* depth,
+                                                 std::span<const cv::Rect> exclude_ellipses) {
+  std::vector<HandBlob>& blobs = blobs_;
+  blobs.clear();
+  blobs.reserve(kMaxBlobs);
+  values_.reserve(static_cast<std::size_t>(camera.width) * camera.height);
   const double depth_hint_m = person.depth_m;
   mask_rect_ = skin.Classify(bgr, SearchRegion(person, camera), &scores_);
   if (mask_rect_.empty()) {
@@ -44,8 +47,11 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
     }
     const int d = static_cast<int>(camera.Pixels(options_.mask_dilation_m, depth_hint_m));
     if (d >= 1) {
-      cv::dilate(allowed_, allowed_,
-                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * d + 1, 2 * d + 1)));
+      if (dilate_kernel_.cols != 2 * d + 1) {
+        dilate_kernel_ =
+            cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * d + 1, 2 * d + 1));
+      }
+      cv::dilate(allowed_, allowed_, dilate_kernel_);
     }
     cv::bitwise_and(mask_, allowed_, mask_);
   }
@@ -71,8 +77,10 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
   const int k =
       std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
   if (k > 1) {
-    cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+    if (open_kernel_.cols != k) {
+      open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
+    }
+    cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, open_kernel_);
   }
   // Excluded ellipses (the tracked face): skin blobs lying wholly inside the ellipse's box
   // enlarged by owned_blob_scale are the face's own and go whole; a blob reaching out of it has
@@ -94,7 +102,13 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
                             stats_.at<int>(i, cv::CC_STAT_HEIGHT));
         const cv::Rect local = (e - mask_rect_.tl());
         if ((blob & local).empty() || (blob & owned) != blob) continue;
-        mask_(blob).setTo(0, labels_(blob) == i);
+        for (int r = blob.y; r < blob.br().y; ++r) {
+          const int* lp = labels_.ptr<int>(r);
+          auto* mp = mask_.ptr<std::uint8_t>(r);
+          for (int c = blob.x; c < blob.br().x; ++c) {
+            if (lp[c] == i) mp[c] = 0;
+          }
+        }
       }
       cv::ellipse(mask_, cv::RotatedRect(centre, cv::Size2f(e.size()), 0.f), cv::Scalar(0),
                   cv::FILLED);
@@ -103,9 +117,11 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
   const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
   const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);
   const double min_area = options_.min_blob_area_m2 * px_per_m * px_per_m;
+  // The kMaxBlobs largest, kept sorted (a blob displaces only a strictly smaller one).
   for (int i = 1; i < n; ++i) {
     const int area = stats_.at<int>(i, cv::CC_STAT_AREA);
     if (area < min_area) continue;
+    if (blobs.size() == kMaxBlobs && area <= blobs.back().area_px) continue;
     HandBlob blob;
     blob.area_px = area;
     blob.box =
@@ -115,14 +131,14 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
     blob.centre_px = cv::Point2d(centroids_.at<double>(i, 0) + mask_rect_.x,
                                  centroids_.at<double>(i, 1) + mask_rect_.y);
     blob.depth_m = depth_hint_m;
-    blobs.push_back(blob);
+    if (blobs.size() == kMaxBlobs) blobs.pop_back();
+    const auto at = std::upper_bound(
+        blobs.begin(), blobs.end(), blob,
+        [](const HandBlob& a, const HandBlob& b) { return a.area_px > b.area_px; });
+    blobs.insert(at, blob);
   }
-  std::sort(blobs.begin(), blobs.end(),
-            [](const HandBlob& a, const HandBlob& b) { return a.area_px > b.area_px; });
-  // 3D of the largest few blobs from the median depth of their own pixels.
-  if (blobs.size() > 4) blobs.resize(4);
-  std::vector<float> values;
-  std::vector<HandBlob> kept;
+  // 3D of the blobs from the median depth of their own pixels.
+  std::size_t kept = 0;
   for (auto& blob : blobs) {
     if (depth != nullptr) {
       cv::Mat z;
@@ -130,19 +146,19 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
       // (and is rejected) instead of a forced match inside the person's range.
       const cv::Rect zr = depth->Roi(blob.box, depth_hint_m - options_.max_depth_offset_m,
                                      depth_hint_m + options_.background_search_m, &z);
-      values.clear();
+      values_.clear();
       for (int r = 0; r < zr.height; ++r) {
         const float* zp = z.ptr<float>(r);
         const int* lp = labels_.ptr<int>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
         const auto* mp = mask_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
         for (int c = 0; c < zr.width; ++c) {
-          if (mp[c] && lp[c] > 0 && std::isfinite(zp[c])) values.push_back(zp[c]);
+          if (mp[c] && lp[c] > 0 && std::isfinite(zp[c])) values_.push_back(zp[c]);
         }
       }
       // Enough measured pixels (a tenth of the blob) -> the blob's own depth.
-      if (values.size() >= std::max<std::size_t>(5, static_cast<std::size_t>(blob.area_px / 10))) {
-        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-        blob.depth_m = values[values.size() / 2];
+      if (values_.size() >= std::max<std::size_t>(5, static_cast<std::size_t>(blob.area_px / 10))) {
+        std::nth_element(values_.begin(), values_.begin() + values_.size() / 2, values_.end());
+        blob.depth_m = values_[values_.size() / 2];
         blob.depth_measured = true;
       }
     }
@@ -151,9 +167,10 @@ std::vector<HandBlob> HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& s
       continue;
     }
     blob.p_camera = camera.Backproject(blob.centre_px.x, blob.centre_px.y, blob.depth_m);
-    kept.push_back(blob);
+    blobs[kept++] = blob;
   }
-  return kept;
+  blobs.resize(kept);
+  return blobs;
 }
 
 HandDetection HandDetector::Detect(const cv::Mat& bgr, const SkinModel& skin,
@@ -165,9 +182,10 @@ HandDetection HandDetector::Detect(const cv::Mat& bgr, const SkinModel& skin,
                                static_cast<int>(face_box.y - 0.5 * (s - 1.0) * face_box.height),
                                static_cast<int>(s * face_box.width),
                                static_cast<int>(s * face_box.height));
-  std::vector<HandBlob> blobs = Blobs(bgr, skin, person, {face_excluded}, camera, depth);
-  detection.blobs = static_cast<int>(blobs.size());
-  if (blobs.size() > 2) blobs.resize(2);
+  const std::vector<HandBlob>& found =
+      Blobs(bgr, skin, person, std::span<const cv::Rect>(&face_excluded, 1), camera, depth);
+  detection.blobs = static_cast<int>(found.size());
+  const std::span<const HandBlob> blobs(found.data(), std::min<std::size_t>(2, found.size()));
   const double face_x = face_box.x + 0.5 * face_box.width;
   // Image-right of the face is the person's left when they face the camera.
   auto is_left = [&](const HandBlob& b) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -77,13 +78,19 @@ class HandDetector {
   HandDetection Detect(const cv::Mat& bgr, const SkinModel& skin, const PersonRegion& person,
                        const cv::Rect& face_box, const StereoCamera& camera, DepthProvider* depth);
 
-  /// All skin blobs in the search region of `person` (its box widened, restricted to its dilated
-  /// mask when it has one), except inside the rectangles `exclude` and the ellipses inscribed in
-  /// `exclude_ellipses`, largest first, each placed in 3D using depths near the person's.
-  std::vector<HandBlob> Blobs(const cv::Mat& bgr, const SkinModel& skin, const PersonRegion& person,
-                              const std::vector<cv::Rect>& exclude, const StereoCamera& camera,
-                              DepthProvider* depth,
-                              const std::vector<cv::Rect>& exclude_ellipses = {});
+  /// Blobs returns at most this many (the largest).
+  static constexpr std::size_t kMaxBlobs = 4;
+
+  /// The largest kMaxBlobs skin blobs in the search region of `person` (its box widened,
+  /// restricted to its dilated mask when it has one), except inside the rectangles `exclude` and
+  /// the ellipses inscribed in `exclude_ellipses`, largest first (equal areas: first in scan
+  /// order), each placed in 3D using depths near the person's; those whose depth is too far from
+  /// the person's are dropped. The detector's storage, valid until the next call (no allocation
+  /// per frame).
+  const std::vector<HandBlob>& Blobs(const cv::Mat& bgr, const SkinModel& skin,
+                                     const PersonRegion& person, std::span<const cv::Rect> exclude,
+                                     const StereoCamera& camera, DepthProvider* depth,
+                                     std::span<const cv::Rect> exclude_ellipses = {});
 
   /// The region searched by Detect for a person (the widened box), full-resolution pixels.
   cv::Rect SearchRegion(const PersonRegion& person, const StereoCamera& camera) const;
@@ -95,7 +102,10 @@ class HandDetector {
  private:
   HandDetectorOptions options_;
   cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
+  cv::Mat open_kernel_, dilate_kernel_;  ///< structuring elements, rebuilt when their size changes
   cv::Rect mask_rect_;
+  std::vector<HandBlob> blobs_;  ///< capacity kMaxBlobs
+  std::vector<float> values_;    ///< a blob's depths, capacity the image's pixels
 };
 
 }  // namespace pointing::detect

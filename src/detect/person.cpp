@@ -16,19 +16,30 @@ std::string PersonSegmentationSummary::BriefReport() const {
   return out.str();
 }
 
-std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCamera& camera,
-                                         const StereoCamera& full_camera,
-                                         const PersonSegmenterOptions& options,
-                                         PersonSegmentationSummary* summary) {
+PersonSegmenter::PersonSegmenter(const PersonSegmenterOptions& options) : options_(options) {
+  people_.reserve(8);
+}
+
+std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
+                                                       const StereoCamera& camera,
+                                                       const StereoCamera& full_camera,
+                                                       PersonSegmentationSummary* summary) {
   POINTING_CHECK(depth_m.type() == CV_32FC1, "SegmentPersons: depth must be CV_32FC1 metres");
   POINTING_CHECK(camera.IsValid() && full_camera.IsValid(), "SegmentPersons: invalid camera");
+  const PersonSegmenterOptions& options = options_;
   PersonSegmentationSummary local;
   PersonSegmentationSummary& s = summary ? *summary : local;
   s = {};
+  count_ = 0;
   const int rows = depth_m.rows;
   const int cols = depth_m.cols;
+  // Every pixel is pushed at most once.
+  stack_.reserve(static_cast<std::size_t>(rows) * cols);
+  depths_.reserve(static_cast<std::size_t>(rows) * cols);
   // Valid depth in range and above the floor.
-  cv::Mat z(rows, cols, CV_32FC1, cv::Scalar(0));
+  z_.create(rows, cols, CV_32FC1);
+  z_.setTo(0);
+  cv::Mat& z = z_;
   const Eigen::Vector3d n = options.floor_normal.normalized();
   for (int r = 0; r < rows; ++r) {
     const float* in = depth_m.ptr<float>(r);
@@ -45,10 +56,11 @@ std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCam
     }
   }
   // Connected components by flood fill with a depth-agreement test (4-neighbourhood).
-  cv::Mat labels(rows, cols, CV_32SC1, cv::Scalar(0));
-  std::vector<int> stack;
-  std::vector<float> depths;
-  std::vector<PersonRegion> people;
+  labels_.create(rows, cols, CV_32SC1);
+  labels_.setTo(0);
+  cv::Mat& labels = labels_;
+  std::vector<int>& stack = stack_;
+  std::vector<float>& depths = depths_;
   int next_label = 0;
   for (int r0 = 0; r0 < rows; ++r0) {
     for (int c0 = 0; c0 < cols; ++c0) {
@@ -98,7 +110,8 @@ std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCam
         ++s.rejected_position;
         continue;
       }
-      PersonRegion person;
+      if (count_ == people_.size()) people_.emplace_back();
+      PersonRegion& person = people_[count_];
       const double sx = static_cast<double>(full_camera.width) / cols;
       const double sy = static_cast<double>(full_camera.height) / rows;
       person.box = cv::Rect(cv::Point(static_cast<int>(std::floor(cmin * sx)),
@@ -106,19 +119,29 @@ std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCam
                             cv::Point(static_cast<int>(std::ceil((cmax + 1) * sx)),
                                       static_cast<int>(std::ceil((rmax + 1) * sy)))) &
                    cv::Rect(0, 0, full_camera.width, full_camera.height);
-      cv::Mat coarse_mask = (labels(cv::Rect(cmin, rmin, box_w, box_h)) == label);
-      cv::resize(coarse_mask, person.mask, person.box.size(), 0, 0, cv::INTER_NEAREST);
+      cv::compare(labels(cv::Rect(cmin, rmin, box_w, box_h)), label, coarse_mask_, cv::CMP_EQ);
+      cv::resize(coarse_mask_, person.mask, person.box.size(), 0, 0, cv::INTER_NEAREST);
       person.depth_m = median;
       person.width_m = width_m;
       person.height_m = height_m;
       person.pixels = static_cast<int>(depths.size());
       person.touches_border = rmin == 0 || cmin == 0 || rmax == rows - 1 || cmax == cols - 1;
-      people.push_back(std::move(person));
+      ++count_;
     }
   }
-  std::sort(people.begin(), people.end(),
+  std::sort(people_.begin(), people_.begin() + static_cast<std::ptrdiff_t>(count_),
             [](const PersonRegion& a, const PersonRegion& b) { return a.depth_m < b.depth_m; });
-  return people;
+  return {people_.data(), count_};
+}
+
+std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCamera& camera,
+                                         const StereoCamera& full_camera,
+                                         const PersonSegmenterOptions& options,
+                                         PersonSegmentationSummary* summary) {
+  PersonSegmenter segmenter(options);
+  const std::span<const PersonRegion> people =
+      segmenter.Segment(depth_m, camera, full_camera, summary);
+  return {people.begin(), people.end()};
 }
 
 }  // namespace pointing::detect

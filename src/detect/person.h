@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -70,7 +71,30 @@ struct PersonSegmentationSummary {
 
 /// Labels `depth_m` (CV_32FC1 metres, NaN/0 unknown, any resolution) seen by `camera` (the
 /// camera of that resolution) and returns candidates nearest first, boxes and masks scaled to
-/// `full_camera`'s resolution. Buffers are local: detection runs only to (re)start tracking.
+/// `full_camera`'s resolution. Keeps its buffers between calls: after the first call of a size,
+/// a call allocates nothing of its own unless it finds more candidates than ever before.
+class PersonSegmenter {
+ public:
+  /// @throws std::invalid_argument if the images or cameras are invalid (in Segment).
+  explicit PersonSegmenter(const PersonSegmenterOptions& options = {});
+
+  /// The candidates live in the segmenter's storage until the next call.
+  std::span<const PersonRegion> Segment(const cv::Mat& depth_m, const StereoCamera& camera,
+                                        const StereoCamera& full_camera,
+                                        PersonSegmentationSummary* summary = nullptr);
+
+  const PersonSegmenterOptions& options() const { return options_; }
+
+ private:
+  PersonSegmenterOptions options_;
+  cv::Mat z_, labels_, coarse_mask_;
+  std::vector<int> stack_;
+  std::vector<float> depths_;
+  std::vector<PersonRegion> people_;  ///< the first count_ are this call's, the rest spare
+  std::size_t count_ = 0;
+};
+
+/// PersonSegmenter::Segment with local buffers (one-off calls).
 std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCamera& camera,
                                          const StereoCamera& full_camera,
                                          const PersonSegmenterOptions& options = {},

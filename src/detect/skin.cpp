@@ -19,13 +19,19 @@ double GenericSkinShare(const cv::Mat& bgr, const cv::Rect& roi) {
   POINTING_CHECK(bgr.type() == CV_8UC3, "GenericSkinShare needs a CV_8UC3 BGR image");
   const cv::Rect r = roi & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (r.empty()) return 0.0;
-  cv::Mat ycrcb;
-  cv::cvtColor(bgr(r), ycrcb, cv::COLOR_BGR2YCrCb);
+  // Converted in row pieces into a stack buffer (the conversion is per pixel): no allocation.
+  constexpr int kPiece = 256;
+  std::array<cv::Vec3b, kPiece> buffer;
   int n = 0;
-  for (int row = 0; row < ycrcb.rows; ++row) {
-    const auto* p = ycrcb.ptr<cv::Vec3b>(row);
-    for (int c = 0; c < ycrcb.cols; ++c) {
-      n += p[c][1] >= 133 && p[c][1] <= 173 && p[c][2] >= 77 && p[c][2] <= 127;
+  for (int row = r.y; row < r.br().y; ++row) {
+    for (int x = r.x; x < r.br().x; x += kPiece) {
+      const int w = std::min(kPiece, r.br().x - x);
+      cv::Mat ycrcb(1, w, CV_8UC3, buffer.data());
+      cv::cvtColor(bgr(cv::Rect(x, row, w, 1)), ycrcb, cv::COLOR_BGR2YCrCb);
+      for (int c = 0; c < w; ++c) {
+        const cv::Vec3b& p = buffer[c];
+        n += p[1] >= 133 && p[1] <= 173 && p[2] >= 77 && p[2] <= 127;
+      }
     }
   }
   return static_cast<double>(n) / r.area();

@@ -192,39 +192,46 @@ FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim)
                  "FeatureWindow needs fps > 0, frames >= 1 and extra_dim >= 0");
 }
 
-void FeatureWindow::Reset() { history_.clear(); }
+void FeatureWindow::Reset() { head_ = size_ = 0; }
 
 void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm,
                          const Eigen::VectorXd& extra) {
   POINTING_CHECK(extra.size() == extra_dim_, "FeatureWindow::Push: extra has the wrong size");
   if (!std::isfinite(time_s) || !position_arm.allFinite() || !extra.allFinite()) return;
-  if (!history_.empty() && time_s <= history_.back().first) return;
-  Eigen::VectorXd v(3 + extra_dim_);
-  v << position_arm, extra;
-  history_.emplace_back(time_s, std::move(v));
+  if (size_ > 0 && time_s <= At(size_ - 1).first) return;
+  if (size_ == ring_.size()) {
+    std::vector<Sample> grown(std::max<std::size_t>(16, 2 * ring_.size()));
+    for (std::size_t i = 0; i < size_; ++i) grown[i] = std::move(At(i));
+    ring_.swap(grown);
+    head_ = 0;
+  }
+  Sample& sample = At(size_++);
+  sample.first = time_s;
+  sample.second.resize(3 + extra_dim_);
+  sample.second << position_arm, extra;
   // Keep what the window needs (window_frames + 1 samples back) plus one bracketing sample.
   const double span = (window_frames_ + 1) / model_fps_;
-  while (history_.size() > 2 && history_[1].first <= time_s - span) history_.pop_front();
+  while (size_ > 2 && At(1).first <= time_s - span) head_ = (head_ + 1) % ring_.size(), --size_;
 }
 
 std::optional<Sequence> FeatureWindow::Window() const {
-  if (history_.empty()) return std::nullopt;
+  if (size_ == 0) return std::nullopt;
   const int n = window_frames_;
-  const double t_end = history_.back().first;
+  const double t_end = At(size_ - 1).first;
   const double dt = 1.0 / model_fps_;
   const double t_start = t_end - n * dt;
   constexpr double kSlack = 1e-6;  // seconds: timestamps written with finite precision
-  if (history_.front().first > t_start + kSlack) return std::nullopt;
+  if (At(0).first > t_start + kSlack) return std::nullopt;
   Eigen::MatrixXd p(3 + extra_dim_, n + 1);
   size_t k = 0;
   for (int i = 0; i <= n; ++i) {
     const double t = t_start + i * dt;
-    while (k + 1 < history_.size() && history_[k + 1].first < t) ++k;
-    if (k + 1 >= history_.size() || t <= history_[k].first) {
-      p.col(i) = history_[k].second;
+    while (k + 1 < size_ && At(k + 1).first < t) ++k;
+    if (k + 1 >= size_ || t <= At(k).first) {
+      p.col(i) = At(k).second;
     } else {
-      const auto& [t0, p0] = history_[k];
-      const auto& [t1, p1] = history_[k + 1];
+      const auto& [t0, p0] = At(k);
+      const auto& [t1, p1] = At(k + 1);
       const double w = (t - t0) / (t1 - t0);
       p.col(i) = (1.0 - w) * p0 + w * p1;
     }

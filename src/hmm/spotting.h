@@ -13,10 +13,10 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hmm/hmm.h"
 
@@ -164,11 +164,19 @@ class FeatureWindow {
   int window_frames() const { return window_frames_; }
 
  private:
+  using Sample = std::pair<double, Eigen::VectorXd>;  // time, then [position (3), extra]
+  // The history's i-th oldest sample.
+  Sample& At(std::size_t i) { return ring_[(head_ + i) % ring_.size()]; }
+  const Sample& At(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
+
   double model_fps_;
   int window_frames_;
   int extra_dim_;
-  // time, then [position (3), extra]
-  std::deque<std::pair<double, Eigen::VectorXd>> history_;
+  // The history, a ring of size_ samples from head_: grows to its steady size once, then Push
+  // allocates nothing.
+  std::vector<Sample> ring_;
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
 };
 
 }  // namespace pointing::hmm

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <span>
 #include <sstream>
 
 #include "common/check.h"
@@ -98,6 +99,7 @@ struct BodyTracker::Impl {
       : depth(camera, o.depth),
         face(o.face),
         hands(WithFloor(o.hands, o.person)),
+        persons(o.person),
         parts{Part(Seeded(o.face_filter, o.seed, 0)), Part(Seeded(o.hand_filter, o.seed, 1)),
               Part(Seeded(o.hand_filter, o.seed, 2))} {
     parts[kHead].radius_m = o.likelihood.face_radius_m;
@@ -106,11 +108,15 @@ struct BodyTracker::Impl {
       parts[i].radius_m = o.likelihood.hand_radius_m;
       parts[i].repulsion_m = o.repulsion.hand_radius_m;
     }
+    exclude.reserve(2);
+    blobs.reserve(detect::HandDetector::kMaxBlobs);
+    face_depths.reserve(static_cast<std::size_t>(camera.width) * camera.height);
   }
 
   detect::DepthProvider depth;
   detect::FaceDetector face;
   detect::HandDetector hands;
+  detect::PersonSegmenter persons;
   std::optional<detect::SkinModel> skin;
   std::array<Part, 3> parts;
   // The person region at the last full detection, and where the face was then.
@@ -124,7 +130,11 @@ struct BodyTracker::Impl {
   int frames_since_mask = 0;
   std::optional<double> last_time_s;
   cv::Mat gray;
-  std::vector<cv::Rect> exclude;  ///< hand detection's excluded windows (reused)
+  // Per-frame storage, reserved once (no allocation per frame).
+  std::vector<cv::Rect> exclude;        ///< hand detection's excluded windows
+  std::vector<detect::HandBlob> blobs;  ///< hand detection's candidates
+  std::vector<float> face_depths;       ///< the face box's measured depths
+  cv::Mat coarse;                       ///< view of the depth provider's coarse depth
 };
 
 BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOptions& options)
@@ -344,8 +354,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
                         static_cast<int>(std::lround(head_px.y() - hh)),
                         static_cast<int>(std::lround(2 * hw)),
                         static_cast<int>(std::lround(2 * hh)));
-    std::vector<detect::HandBlob> blobs =
-        m.hands.Blobs(input.left, *m.skin, person, m.exclude, camera_, &m.depth, {head});
+    std::vector<detect::HandBlob>& blobs = m.blobs;
+    blobs = m.hands.Blobs(input.left, *m.skin, person, m.exclude, camera_, &m.depth,
+                          std::span<const cv::Rect>(&head, 1));
     ++summary_.hand_detections;
     state.hand_detection_ran = true;
     m.frames_since_hand_detection = 0;
@@ -417,7 +428,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
     // Greedy by score: the best (hand, blob) pair first, then the other lost hand.
     std::array<bool, 3> wants{false, left_lost, right_lost};
-    std::vector<char> used(blobs.size(), 0);
+    std::array<bool, detect::HandDetector::kMaxBlobs> used{};
     for (int round = 0; round < 4; ++round) {
       double best = 0.0;
       int best_hand = -1, best_blob = -1;
@@ -448,20 +459,18 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   // The tracked person's depth component again (coarse depth, persons), the candidate holding
   // the tracked face; the face and skin model stay.
   const auto refresh_person = [&]() {
-    cv::Mat coarse;
     detect::StereoCamera coarse_camera;
-    m.depth.Coarse(&coarse, &coarse_camera);
+    m.depth.Coarse(&m.coarse, &coarse_camera);
     const Eigen::Vector3d& face = m.parts[kHead].estimate;
     const Eigen::Vector2d face_px = camera_.Project(face);
-    for (const auto& person :
-         detect::SegmentPersons(coarse, coarse_camera, camera_, options_.person)) {
+    for (const auto& person : m.persons.Segment(m.coarse, coarse_camera, camera_)) {
       if (!person.box.contains(
               cv::Point(static_cast<int>(face_px.x()), static_cast<int>(face_px.y()))) ||
           std::abs(person.depth_m - face.z()) > options_.redetection.person_gate_m) {
         continue;
       }
       m.person_box = person.box;
-      m.person_mask = person.mask.clone();
+      person.mask.copyTo(m.person_mask);
       m.person_depth_m = person.depth_m;
       m.face_px_at_detection = face_px;
       ++summary_.person_refreshes;
@@ -473,11 +482,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   const auto full_detection = [&]() {
     ++summary_.full_detections;
     state.detection_ran = true;
-    cv::Mat coarse;
     detect::StereoCamera coarse_camera;
-    m.depth.Coarse(&coarse, &coarse_camera);
-    const std::vector<detect::PersonRegion> people =
-        detect::SegmentPersons(coarse, coarse_camera, camera_, options_.person);
+    m.depth.Coarse(&m.coarse, &coarse_camera);
+    const std::span<const detect::PersonRegion> people =
+        m.persons.Segment(m.coarse, coarse_camera, camera_);
     state.person_candidates = static_cast<int>(people.size());
     if (people.empty()) return;
     // A face lost a moment ago is looked for near where it was: other candidates (furniture at
@@ -486,7 +494,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Part& head = m.parts[kHead];
     const bool remembers = head.has_memory && head.frames_since_good <= ro.person_memory_frames;
     const double reach = ro.person_gate_m + ro.person_gate_growth_m * head.frames_since_good;
-    std::vector<const detect::PersonRegion*> candidates;
+    std::array<const detect::PersonRegion*, 3> candidates{};
+    std::size_t n_candidates = 0;
     for (const auto& person : people) {
       if (remembers) {
         const Eigen::Vector3d& f = head.good_estimate;
@@ -495,13 +504,14 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         const double dx_m = dx_px * person.depth_m / camera_.focal_px;
         if (std::hypot(dx_m, person.depth_m - f.z()) > reach) continue;
       }
-      candidates.push_back(&person);
-      if (candidates.size() == 3) break;
+      candidates[n_candidates++] = &person;
+      if (n_candidates == candidates.size()) break;
     }
     cv::cvtColor(input.left, m.gray, cv::COLOR_BGR2GRAY);
     std::optional<detect::FaceDetection> chosen_face;
     const detect::PersonRegion* chosen = nullptr;
-    for (const detect::PersonRegion* person : candidates) {
+    for (std::size_t c = 0; c < n_candidates; ++c) {
+      const detect::PersonRegion* person = candidates[c];
       auto face = m.face.Detect(m.gray, *person, camera_);
       if (!face) continue;
       // Algorithm 1's N = 0 rule guesses the face; a guess without skin colour is no face.
@@ -533,7 +543,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const cv::Rect inner(fb.x + fb.width / 4, fb.y + fb.height / 4, fb.width / 2, fb.height / 2);
     cv::Mat z;
     const cv::Rect zr = m.depth.Roi(inner, chosen->depth_m - 0.6, chosen->depth_m + 0.6, &z);
-    std::vector<float> values;
+    std::vector<float>& values = m.face_depths;
+    values.clear();
     for (int r = 0; r < zr.height; ++r) {
       for (int c = 0; c < zr.width; ++c) {
         if (std::isfinite(z.at<float>(r, c))) values.push_back(z.at<float>(r, c));
@@ -550,7 +561,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     if (!m.parts[kHead].tracked) init_part(kHead, p_face, measured);
     m.have_person = true;
     m.person_box = chosen->box;
-    m.person_mask = chosen->mask.clone();
+    chosen->mask.copyTo(m.person_mask);
     m.person_depth_m = chosen->depth_m;
     m.face_px_at_detection = camera_.Project(m.parts[kHead].estimate);
     // Shoulder breadth from the person mask at the shoulder row.

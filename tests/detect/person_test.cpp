@@ -107,5 +107,28 @@ TEST(SegmentPersons, TooCloseAndCutByTheBorder) {
   EXPECT_TRUE(people[0].touches_border);
 }
 
+TEST(PersonSegmenter, ReusedBuffersGiveTheResultOfAFreshCall) {
+  // One segmenter over scenes with two, one and no people: each call equals a one-off call
+  // (nothing of an earlier call's candidates, labels or masks leaks into a later one).
+  const StereoCamera camera = Camera320();
+  const std::vector<cv::Mat> scenes = {
+      RenderDepth(camera, {{-1.0, -0.5, -0.3, 1.3, 3.2}, {0.4, 0.9, -0.45, 1.3, 2.2}}),
+      RenderDepth(camera, {{-0.25, 0.25, -0.4, 1.3, 2.5}}), RenderDepth(camera, {}),
+      RenderDepth(camera, {{0.4, 0.9, -0.45, 1.3, 2.2}, {-1.0, -0.5, -0.3, 1.3, 3.2}})};
+  PersonSegmenter segmenter;
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    const auto fresh = SegmentPersons(scenes[k], camera, Camera640());
+    const auto reused = segmenter.Segment(scenes[k], camera, Camera640());
+    ASSERT_EQ(reused.size(), fresh.size()) << "scene " << k;
+    for (std::size_t i = 0; i < fresh.size(); ++i) {
+      EXPECT_EQ(reused[i].box, fresh[i].box) << "scene " << k;
+      EXPECT_EQ(reused[i].depth_m, fresh[i].depth_m) << "scene " << k;
+      EXPECT_EQ(reused[i].pixels, fresh[i].pixels) << "scene " << k;
+      ASSERT_EQ(reused[i].mask.size(), fresh[i].mask.size()) << "scene " << k;
+      EXPECT_EQ(cv::countNonZero(reused[i].mask != fresh[i].mask), 0) << "scene " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pointing::detect

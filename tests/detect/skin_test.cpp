@@ -104,4 +104,25 @@ TEST(GenericSkinShare, CountsThePixelsInTheChaiNganBox) {
   EXPECT_DOUBLE_EQ(GenericSkinShare(image, cv::Rect(100, 100, 5, 5)), 0.0);  // off the image
 }
 
+TEST(GenericSkinShare, EqualsTheShareOfAWholeRegionConversion) {
+  // Random colours in a region wider than GenericSkinShare's conversion pieces: the same share as
+  // counting over one cv::cvtColor of the whole region.
+  cv::Mat image(40, 700, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(image, cv::RNG::UNIFORM, 60, 230);
+  for (const cv::Rect& roi : {cv::Rect(0, 0, 700, 40), cv::Rect(13, 5, 611, 30)}) {
+    cv::Mat ycrcb;
+    cv::cvtColor(image(roi), ycrcb, cv::COLOR_BGR2YCrCb);
+    int n = 0;
+    for (int r = 0; r < ycrcb.rows; ++r) {
+      for (int c = 0; c < ycrcb.cols; ++c) {
+        const cv::Vec3b p = ycrcb.at<cv::Vec3b>(r, c);
+        n += p[1] >= 133 && p[1] <= 173 && p[2] >= 77 && p[2] <= 127;
+      }
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_DOUBLE_EQ(GenericSkinShare(image, roi), static_cast<double>(n) / roi.area());
+  }
+}
+
 }  // namespace pointing::detect

@@ -16,10 +16,9 @@ if(TARGET pointing_track AND TARGET pointing_hmm AND EXISTS ${PROJECT_SOURCE_DIR
   pointing_add_test(pipeline_allocation_test SOURCES allocation_test.cpp LIBS ${allocation_libs}
     LABELS slow)
   target_link_options(pipeline_allocation_test PRIVATE -rdynamic)
-  # The same over every stage (src/capture, src/detect, src/track, src/hmm): pending until the
-  # call sites it prints are fixed by their owners.
+  # The same over every stage (src/capture, src/detect, src/track, src/hmm): issue 8's acceptance.
   pointing_add_test(pipeline_allocation_chain_test SOURCES allocation_test.cpp
-    LIBS ${allocation_libs} LABELS pending)
+    LIBS ${allocation_libs} LABELS slow)
   target_link_options(pipeline_allocation_chain_test PRIVATE -rdynamic)
   target_compile_definitions(pipeline_allocation_chain_test PRIVATE POINTING_ALLOCATION_WHOLE_CHAIN=1)
 endif()

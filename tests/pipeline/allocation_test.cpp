@@ -6,8 +6,8 @@
 // counted and its call site recorded. OpenCV's internal buffers (cv::Mat data goes through
 // cv::fastMalloc, not operator new) are out of scope. The stages owned by src/direction and
 // src/pipeline must not allocate at all (pipeline_allocation_test); the other stages' allocations
-// are printed with their call sites, and pipeline_allocation_chain_test (label pending) asserts
-// none by the project's code in any stage.
+// are printed with their call sites, and pipeline_allocation_chain_test asserts none by the
+// project's code in any stage.
 #include <cxxabi.h>
 #include <execinfo.h>
 #include <gtest/gtest.h>
@@ -89,8 +89,12 @@ std::multimap<long, std::string, std::greater<>> CallSites() {
     bool opencv = false;
     for (int k = 1; k < site_depth[i] && symbols; ++k) {
       const std::string raw = symbols[k];
+      // The C++ runtime, including standard-library templates instantiated in this executable:
+      // -rdynamic exports them and OpenCV's own calls bind to them (e.g. its std::vector growth).
+      const std::string name = Demangle(symbols[k]);
       if (raw.find("libstdc++") != std::string::npos || raw.find("Allocate") != std::string::npos ||
-          raw.find("_Znwm") != std::string::npos || raw.find("_Znam") != std::string::npos)
+          raw.find("_Znwm") != std::string::npos || raw.find("_Znam") != std::string::npos ||
+          name.rfind("std::", 0) == 0 || name.rfind("__gnu_cxx::", 0) == 0)
         continue;
       opencv = raw.find("libopencv") != std::string::npos;
       break;
@@ -201,7 +205,7 @@ TEST(SteadyState, POINTING_ALLOCATION_TEST_NAME) {
   EXPECT_GT(events, 0) << "the take produced no event: the recognizer stage was not exercised";
   EXPECT_EQ(recognize.allocations, 0) << "src/direction, src/pipeline";
 #ifdef POINTING_ALLOCATION_WHOLE_CHAIN
-  // The acceptance of issue 8 for the whole chain (label pending until it holds).
+  // The acceptance of issue 8 for the whole chain.
   EXPECT_EQ(cascade_count.own, 0) << "src/hmm";
   EXPECT_EQ(track.own, 0) << "src/detect, src/track";
   EXPECT_EQ(rectify.own, 0) << "src/capture";
