@@ -1,0 +1,82 @@
+// pointing-train's options as they reach the model files: --decision and --stage2-input are
+// written to spotting.yml under the names hmm/model_io.h reads; a bad name is one line, exit 2.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "../eval/synthetic_takes.h"
+#include "dataset/io.h"
+#include "hmm/model_io.h"
+
+namespace pointing::training {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrainCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    work_ = fs::temp_directory_path() /
+            ("pointing_train_cli_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(work_);
+    const fs::path data = work_ / "data";
+    dataset::Dataset d = eval::testing::MakeDataset(2);
+    fs::create_directories(data);
+    dataset::WriteScene(data / "scene.yml", d.scene);
+    for (auto& take : d.takes) {
+      take.dir = data / take.subject / take.name;
+      dataset::WriteTake(take);
+    }
+  }
+  void TearDown() override { fs::remove_all(work_); }
+
+  // Exit code of pointing-train on the dataset with `args`, models into work_/models.
+  int Train(const std::string& args) {
+    const std::string cmd =
+        std::string(POINTING_TRAIN_BINARY) + " --data " + (work_ / "data").string() + " --out " +
+        (work_ / "models").string() + " --no-progress --max-windows 50 --max-iterations 2 " + args +
+        " > " + (work_ / "stdout.txt").string() + " 2> " + (work_ / "stderr.txt").string();
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string Stderr() const {
+    std::ifstream in(work_ / "stderr.txt");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  hmm::SpottingOptions Written() const {
+    return hmm::LoadSpottingModel(work_ / "models" / hmm::kSpottingFile).options();
+  }
+
+  fs::path work_;
+};
+
+TEST_F(TrainCli, DecisionWindowIsWritten) {
+  ASSERT_EQ(Train("--decision window"), 0) << Stderr();
+  EXPECT_EQ(Written().decision, hmm::SpottingDecision::kWindow);
+}
+
+TEST_F(TrainCli, DecisionNetworkAndPosteriorInputAreWritten) {
+  ASSERT_EQ(Train("--decision network --stage2-input posterior"), 0) << Stderr();
+  EXPECT_EQ(Written().decision, hmm::SpottingDecision::kNetwork);
+  EXPECT_EQ(Written().input, hmm::SpottingInput::kPosterior);
+}
+
+TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
+  EXPECT_EQ(Train("--decision vote"), 2);
+  EXPECT_EQ(Stderr(),
+            "pointing-train: --decision must be window or network, not 'vote' (see --help)\n");
+  EXPECT_EQ(Train("--stage2-input mean"), 2);
+  EXPECT_EQ(Stderr(),
+            "pointing-train: --stage2-input must be state_mean or posterior, not 'mean' (see "
+            "--help)\n");
+}
+
+}  // namespace
+}  // namespace pointing::training
