@@ -39,14 +39,20 @@ double GenericSkinShare(const cv::Mat& bgr, const cv::Rect& roi) {
 
 SkinModel::SkinModel(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance,
                      const SkinModelOptions& options)
-    : options_(options), mean_(mean_crcb), covariance_(covariance) {
-  POINTING_CHECK(options.max_distance > 0.0, "SkinModelOptions::max_distance must be > 0");
-  POINTING_CHECK(options.covariance_inflation >= 1.0, "covariance_inflation must be >= 1");
-  covariance_(0, 0) = std::max(covariance_(0, 0), options.variance_floor);
-  covariance_(1, 1) = std::max(covariance_(1, 1), options.variance_floor);
-  const double det = covariance_.determinant();
-  POINTING_CHECK(det > 0.0, "SkinModel: covariance must be positive definite");
-  information_ = (options.covariance_inflation * covariance_).inverse();
+    : options_(options) {
+  SetGaussian(mean_crcb, covariance);
+}
+
+void SkinModel::SetGaussian(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance) {
+  POINTING_CHECK(options_.max_distance > 0.0, "SkinModelOptions::max_distance must be > 0");
+  POINTING_CHECK(options_.covariance_inflation >= 1.0, "covariance_inflation must be >= 1");
+  Eigen::Matrix2d floored = covariance;
+  floored(0, 0) = std::max(floored(0, 0), options_.variance_floor);
+  floored(1, 1) = std::max(floored(1, 1), options_.variance_floor);
+  POINTING_CHECK(floored.determinant() > 0.0, "SkinModel: covariance must be positive definite");
+  mean_ = mean_crcb;
+  covariance_ = floored;
+  information_ = (options_.covariance_inflation * covariance_).inverse();
   BuildTable();
 }
 
@@ -75,6 +81,15 @@ double SkinModel::Distance2(int b, int g, int r) const {
 
 std::optional<SkinModel> SkinModel::FromFace(const cv::Mat& bgr, const cv::Rect& face,
                                              const SkinModelOptions& options) {
+  SkinModel model(options);
+  if (!model.Refit(bgr, face)) return std::nullopt;
+  return model;
+}
+
+SkinModel::SkinModel(const SkinModelOptions& options) : options_(options) {}
+
+bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
+  const SkinModelOptions& options = options_;
   POINTING_CHECK(bgr.type() == CV_8UC3, "SkinModel::FromFace needs a CV_8UC3 BGR image");
   POINTING_CHECK(options.inner_fraction > 0.0 && options.inner_fraction <= 1.0,
                  "SkinModelOptions::inner_fraction must be in (0, 1]");
@@ -86,70 +101,77 @@ std::optional<SkinModel> SkinModel::FromFace(const cv::Mat& bgr, const cv::Rect&
   const cv::Rect inner =
       cv::Rect(face.x + (face.width - iw) / 2, face.y + (face.height - ih) / 2, iw, ih) &
       cv::Rect(0, 0, bgr.cols, bgr.rows);
-  if (inner.area() < options.min_pixels) return std::nullopt;
-  // Chroma of the usable pixels.
-  std::vector<Eigen::Vector2d> chroma;
-  chroma.reserve(inner.area());
+  if (inner.area() < options.min_pixels) return false;
+  // The chroma of the usable pixels, visited in the same order on every pass (no pixel list).
+  const auto for_each_chroma = [&](const auto& f) {
+    for (int r = inner.y; r < inner.br().y; ++r) {
+      const auto* p = bgr.ptr<cv::Vec3b>(r);
+      for (int c = inner.x; c < inner.br().x; ++c) {
+        const int b = p[c][0], g = p[c][1], red = p[c][2];
+        const int y = (77 * red + 150 * g + 29 * b) >> 8;
+        if (y < options.min_luma || y > options.max_luma) continue;
+        int cb = 0;
+        const int cr = Chroma(b, red, y, &cb);
+        f(cr, cb);
+      }
+    }
+  };
   const int bins = options.histogram_bins;
   const int shift = static_cast<int>(std::lround(std::log2(256 / bins)));
-  std::vector<float> histogram(bins * bins, 0.f);
-  for (int r = inner.y; r < inner.br().y; ++r) {
-    const auto* p = bgr.ptr<cv::Vec3b>(r);
-    for (int c = inner.x; c < inner.br().x; ++c) {
-      const int b = p[c][0], g = p[c][1], red = p[c][2];
-      const int y = (77 * red + 150 * g + 29 * b) >> 8;
-      if (y < options.min_luma || y > options.max_luma) continue;
-      int cb = 0;
-      const int cr = Chroma(b, red, y, &cb);
-      chroma.emplace_back(cr, cb);
-      histogram[(cr >> shift) * bins + (cb >> shift)] += 1.f;
-    }
-  }
-  if (static_cast<int>(chroma.size()) < options.min_pixels) return std::nullopt;
-  // Jones-Rehg style histogram: keep the pixels of the dominant bins.
+  std::vector<float>& histogram = scratch_histogram_;
+  histogram.assign(bins * bins, 0.f);
+  int usable = 0;
+  for_each_chroma([&](int cr, int cb) {
+    histogram[(cr >> shift) * bins + (cb >> shift)] += 1.f;
+    ++usable;
+  });
+  if (usable < options.min_pixels) return false;
+  // Jones-Rehg style histogram: keep the pixels of the dominant bins; then trimmed re-fits keep
+  // the pixels within trim_distance of the previous fit.
   const float peak = *std::max_element(histogram.begin(), histogram.end());
-  std::vector<char> keep(chroma.size(), 0);
   int kept = 0;
-  for (std::size_t i = 0; i < chroma.size(); ++i) {
-    const int cr = static_cast<int>(chroma[i].x()), cb = static_cast<int>(chroma[i].y());
-    if (histogram[(cr >> shift) * bins + (cb >> shift)] >= options.mode_fraction * peak) {
-      keep[i] = 1;
-      ++kept;
-    }
-  }
-  if (kept < options.min_pixels) return std::nullopt;
+  for_each_chroma([&](int cr, int cb) {
+    kept += histogram[(cr >> shift) * bins + (cb >> shift)] >= options.mode_fraction * peak;
+  });
+  if (kept < options.min_pixels) return false;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d trim_mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d trim_info = Eigen::Matrix2d::Identity();
+  const double t2 = options.trim_distance * options.trim_distance;
   for (int iteration = 0; iteration <= options.trim_iterations; ++iteration) {
+    const auto keep = [&](int cr, int cb) {
+      if (iteration == 0) {
+        return histogram[(cr >> shift) * bins + (cb >> shift)] >= options.mode_fraction * peak;
+      }
+      const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - trim_mean;
+      return d.dot(trim_info * d) <= t2;
+    };
     mean.setZero();
     int n = 0;
-    for (std::size_t i = 0; i < chroma.size(); ++i) {
-      if (keep[i]) mean += chroma[i], ++n;
-    }
-    if (n < options.min_pixels) return std::nullopt;
+    for_each_chroma([&](int cr, int cb) {
+      if (keep(cr, cb)) mean += Eigen::Vector2d(cr, cb), ++n;
+    });
+    if (n < options.min_pixels) return false;
     mean /= n;
     cov.setZero();
-    for (std::size_t i = 0; i < chroma.size(); ++i) {
-      if (!keep[i]) continue;
-      const Eigen::Vector2d d = chroma[i] - mean;
+    for_each_chroma([&](int cr, int cb) {
+      if (!keep(cr, cb)) return;
+      const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - mean;
       cov += d * d.transpose();
-    }
+    });
     cov /= n;
     cov(0, 0) = std::max(cov(0, 0), options.variance_floor);
     cov(1, 1) = std::max(cov(1, 1), options.variance_floor);
     if (iteration == options.trim_iterations) break;
-    const Eigen::Matrix2d info = cov.inverse();
-    const double t2 = options.trim_distance * options.trim_distance;
-    for (std::size_t i = 0; i < chroma.size(); ++i) {
-      const Eigen::Vector2d d = chroma[i] - mean;
-      keep[i] = d.dot(info * d) <= t2;
-    }
+    trim_mean = mean;
+    trim_info = cov.inverse();
   }
-  SkinModel model(mean, cov, options);
-  const float total = static_cast<float>(chroma.size());
+  SetGaussian(mean, cov);
+  const float total = static_cast<float>(usable);
   for (auto& h : histogram) h /= total;
-  model.face_histogram_ = std::move(histogram);
-  return model;
+  face_histogram_.swap(scratch_histogram_);
+  return true;
 }
 
 cv::Rect SkinModel::Classify(const cv::Mat& bgr, const cv::Rect& roi, cv::Mat* scores) const {

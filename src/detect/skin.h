@@ -58,6 +58,10 @@ class SkinModel {
   SkinModel(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance,
             const SkinModelOptions& options = {});
 
+  /// FromFace into this model, reusing its storage (no allocation once it has fitted a face as
+  /// large). false, and the model unchanged, when FromFace would give std::nullopt.
+  bool Refit(const cv::Mat& bgr, const cv::Rect& face);
+
   /// Squared Mahalanobis distance of a BGR colour.
   double Distance2(int b, int g, int r) const;
   /// Skin score 0..255 of a BGR colour (255 exp(-d^2/2), 0 beyond max_distance or bad luma).
@@ -93,6 +97,8 @@ class SkinModel {
     const int cr = Chroma(b, r, y, &cb);
     return (cr << 8) | cb;
   }
+  explicit SkinModel(const SkinModelOptions& options);  ///< no table yet: Refit next
+  void SetGaussian(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance);
   void BuildTable();
 
   SkinModelOptions options_;
@@ -102,6 +108,7 @@ class SkinModel {
   std::vector<std::uint8_t> lut_;                              ///< 256 x 256 over (Cr, Cb)
   std::uint8_t threshold_ = 1;
   std::vector<float> face_histogram_;
+  std::vector<float> scratch_histogram_;  ///< Refit's, swapped in on success
 };
 
 }  // namespace pointing::detect

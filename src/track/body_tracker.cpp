@@ -530,14 +530,17 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       }
     }
     if (!chosen_face) return;
-    auto skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin);
-    if (!skin) return;
+    // A new skin model from this face (refitted in place after the first: no allocation).
+    const bool fitted =
+        m.skin ? m.skin->Refit(input.left, chosen_face->box)
+               : (m.skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin))
+                     .has_value();
+    if (!fitted) return;
     if (chosen_face->source == detect::FaceSource::kViolaJones) {
       ++summary_.face_viola_jones;
     } else {
       ++summary_.face_fallback;
     }
-    m.skin = std::move(skin);
     // Face in 3D: centre of the box, median depth of its central half.
     const cv::Rect& fb = chosen_face->box;
     const cv::Rect inner(fb.x + fb.width / 4, fb.y + fb.height / 4, fb.width / 2, fb.height / 2);

@@ -42,6 +42,33 @@ TEST(SkinModel, MeanIsTheSkinChroma) {
   EXPECT_GT(model->covariance().determinant(), 0.0);
 }
 
+TEST(SkinModel, RefitEqualsAFreshModelAndKeepsTheModelWhenItFails) {
+  // A model fitted to one face and refitted to another equals a model made from the second; a
+  // refit to a box without usable pixels fails and leaves the model as it was.
+  cv::Rect face;
+  const cv::Mat image = FaceImage(&face);
+  cv::Mat other = image.clone();
+  other(face) += cv::Scalar(-25, 5, 20);  // a redder face
+  const auto reference = SkinModel::FromFace(other, face);
+  auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(reference.has_value());
+  ASSERT_TRUE(model.has_value());
+  ASSERT_NE(model->mean(), reference->mean());
+  const auto expect_equal = [&](const SkinModel& m) {
+    EXPECT_EQ(m.mean(), reference->mean());
+    EXPECT_EQ(m.covariance(), reference->covariance());
+    EXPECT_EQ(m.face_histogram(), reference->face_histogram());
+    EXPECT_EQ(m.threshold(), reference->threshold());
+    for (int b = 0; b < 256; b += 5)
+      for (int r = 0; r < 256; r += 5) EXPECT_EQ(m.Score(b, 140, r), reference->Score(b, 140, r));
+  };
+  ASSERT_TRUE(model->Refit(other, face));
+  expect_equal(*model);
+  const cv::Mat dark(200, 200, CV_8UC3, cv::Scalar(5, 5, 5));
+  EXPECT_FALSE(model->Refit(dark, face));
+  expect_equal(*model);
+}
+
 TEST(SkinModel, ClassifiesSkinUnderShadingAndRejectsOtherColours) {
   cv::Rect face;
   const auto model = SkinModel::FromFace(FaceImage(&face), face);
