@@ -55,10 +55,11 @@ namespace {
 /// The model clock: ticks at whole multiples of period_s (absolute time, so cameras at 10, 30 or
 /// 50 frames/s tick on the same instants). True when `time_s` is the first frame at or after the
 /// tick `*next_s` (or at most a quarter period before it: a 10 frames/s camera's timestamp
-/// jitter must not skip ticks), which then moves to the next tick after time_s.
+/// jitter must not skip ticks), which then moves to the next tick after time_s. Time that went
+/// back (a camera's clock restarted) starts the clock afresh.
 bool ModelTick(double time_s, double period_s, std::optional<double>* next_s) {
   const double slack = 0.25 * period_s;
-  if (*next_s && time_s < **next_s - slack) return false;
+  if (*next_s && time_s < **next_s - slack && time_s >= **next_s - period_s - slack) return false;
   *next_s = (std::floor((time_s + slack) / period_s) + 1.0) * period_s;
   return true;
 }

@@ -103,6 +103,14 @@ TEST(Cascade, TimestampJitterAtTheModelRateSkipsNoTick) {
     if (k >= 10) windows += out.window.has_value();
   }
   EXPECT_EQ(windows, 30);
+  // A camera clock that restarts: the model clock follows (stage 1 keeps stepping).
+  auto sweep = [](int k) {
+    return Eigen::Vector3d(-0.3 - 0.05 * k, 0.45 - 0.1 * k, 3.0 - 0.05 * k);
+  };
+  const int state = c.Process(Person(0.0, sweep(0))).state;
+  int changed = 0;
+  for (int k = 1; k < 10; ++k) changed += c.Process(Person(0.1 * k, sweep(k))).state != state;
+  EXPECT_GT(changed, 0) << "stage 1 froze after the time went back";
 }
 
 TEST(Cascade, MappedHandLiesOnTheShoulderSphere) {
