@@ -28,6 +28,7 @@ struct Part {
   Eigen::Vector3d predicted = Eigen::Vector3d::Zero();
   double confidence = 0.0;
   bool detected_now = false;
+  int frames_tracked = 0;  ///< tracked frames since the last (re)detection
   // Observation of the frame around the particles.
   cv::Rect roi;
   cv::Mat scores;  ///< CV_8UC1 skin scores of roi (a view into scores_buffer)
@@ -147,6 +148,8 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
   POINTING_CHECK(options.similarity.failure_frames >= 1,
                  "SimilarityOptions::failure_frames must be >= 1");
   POINTING_CHECK(options.hand_redetect_interval >= 1, "hand_redetect_interval must be >= 1");
+  POINTING_CHECK(options.redetection.confirm_frames >= 0,
+                 "redetection.confirm_frames must be >= 0");
   impl_ = std::make_unique<Impl>(camera, options);
 }
 
@@ -324,6 +327,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     part.good_estimate = p;
     part.good_velocity.setZero();
     part.frames_since_good = 0;
+    // Hands of a full detection are reported at once; a hand re-detected while the face is
+    // tracked waits for confirmation.
+    part.frames_tracked = state.detection_ran ? options_.redetection.confirm_frames : 0;
   };
 
   // Hand (re)detection for the hands that are not tracked, inside the person region moved with
@@ -655,6 +661,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         continue;
       }
       part.filter.Resample(part.estimate);
+      ++part.frames_tracked;
       if (!failing) {
         part.has_memory = true;
         part.good_estimate = part.estimate;
@@ -698,7 +705,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   const auto fill_state = [&](int index, PartState* out) {
     const Part& part = m.parts[index];
     if (!part.tracked ||
-        (!part.detected_now && part.confidence < options_.similarity.min_confidence)) {
+        (!part.detected_now && part.confidence < options_.similarity.min_confidence) ||
+        (index != kHead && part.frames_tracked < options_.redetection.confirm_frames)) {
       return;
     }
     out->status = part.detected_now ? PartStatus::kDetected : PartStatus::kTracked;

@@ -107,6 +107,10 @@ struct HandRedetectionOptions {
   /// A hand lost longer than this has no memory left: the paper's rule (largest blobs, left or
   /// right by their side of the face), frames.
   int memory_frames = 10;
+  /// A hand re-detected while the face is tracked is reported from its confirm_frames-th tracked
+  /// frame on (0 = already in the frame of its detection): a blob that is no hand is usually
+  /// lost in the next frame. Hands of a full detection are reported at once.
+  int confirm_frames = 1;
   /// A hand without memory weighs a blob on its own side of the face (the paper's left/right
   /// rule) by own_side_prior and one on the other side by other_side_prior.
   double own_side_prior = 0.5;

@@ -7,7 +7,12 @@ pointing_add_test(track_rendered_test
   SOURCES rendered_take_test.cpp
   LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
   LABELS slow TIMEOUT 900)
-# Crossing hands and a hand leaving the view (fault takes): do not pass yet, label pending.
+# Crossing hands (fault take): no swap. Slow: renders and tracks 404 frames.
+pointing_add_test(track_crossing_test
+  SOURCES rendered_crossing_test.cpp
+  LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
+  LABELS slow TIMEOUT 900)
+# A hand leaving the view (fault take): does not pass yet, label pending.
 pointing_add_test(track_fault_test
   SOURCES rendered_fault_test.cpp
   LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
