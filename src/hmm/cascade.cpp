@@ -134,16 +134,18 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
       radius * (window_options_.input == SpottingInput::kPosterior ? step.posterior_direction_arm
                                                                    : step.direction_arm);
   if (window_options_.observed_hand) {
-    window_.Push(frame.time_s, feature_arm, Eigen::VectorXd(observation_arm * radius));
+    const Eigen::Vector3d observed_arm = observation_arm * radius;  // no temporary VectorXd
+    window_.Push(frame.time_s, feature_arm, observed_arm);
   } else {
     window_.Push(frame.time_s, feature_arm);
   }
-  out.window = window_.Window();
-  if (out.window && stage2_) {
-    out.log_likelihoods = stage2_->LogLikelihoods(*out.window);
-    out.phase = phase_filter_ ? phase_filter_->Update(out.window->col(out.window->cols() - 1))
+  const bool full = window_.WindowInto(&window_buffer_);
+  if (full && options_.output_window) out.window = window_buffer_;
+  if (full && stage2_) {
+    out.log_likelihoods = stage2_->LogLikelihoods(window_buffer_, &stage2_workspaces_);
+    out.phase = phase_filter_ ? phase_filter_->Update(window_buffer_.col(window_buffer_.cols() - 1))
                               : stage2_->Classify(*out.log_likelihoods);
-  } else if (!out.window) {
+  } else if (!full) {
     out.phase = Phase::kNonGesture;
     out.log_likelihoods.reset();
   }

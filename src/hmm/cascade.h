@@ -33,6 +33,9 @@ struct CascadeOptions {
   /// sees the same dynamics as the 10 frames/s training data and ticks on the same instants.
   /// false: every frame steps (the window is still resampled).
   bool model_rate_stages = true;
+  /// Copy each tick's feature window into CascadeOutput::window (training reads it). Off, the
+  /// window stays in the cascade's own buffer and a frame allocates nothing (the onboard chain).
+  bool output_window = true;
 };
 
 struct CascadeOutput {
@@ -50,7 +53,7 @@ struct CascadeOutput {
   /// log p(O | lambda_C) of the current window (index = Phase), nullopt until a window is full.
   std::optional<std::array<double, kPhaseCount>> log_likelihoods;
   /// The feature_dim x window_frames features scored on this frame (training reads them);
-  /// nullopt on frames between model-rate ticks.
+  /// nullopt on frames between model-rate ticks, and always with output_window off.
   std::optional<Sequence> window;
 };
 
@@ -74,6 +77,8 @@ class Cascade {
   HemisphereFilter filter_;
   std::unique_ptr<PhaseFilter> phase_filter_;  ///< SpottingDecision::kNetwork only
   FeatureWindow window_;
+  Sequence window_buffer_;                                     // this tick's features
+  std::array<Hmm::Workspace, kPhaseCount> stage2_workspaces_;  // LogLikelihoods' buffers
   SpottingOptions window_options_;
   CascadeOutput last_;
   std::optional<double> last_hand_time_s_;

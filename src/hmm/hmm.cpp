@@ -119,6 +119,29 @@ double Hmm::LogLikelihood(const Sequence& observations) const {
   return Forward(observations).log_likelihood;
 }
 
+double Hmm::LogLikelihood(const Sequence& observations, Workspace* workspace) const {
+  POINTING_CHECK(workspace != nullptr, "Hmm::LogLikelihood: null workspace");
+  POINTING_CHECK(observations.rows() == dim(), "observation dimension must equal the model's");
+  POINTING_CHECK(observations.allFinite(), "observations must be finite (skip NaN frames)");
+  // The same arithmetic as EmissionLogLikelihoods + ForwardFromEmissions, in reused buffers.
+  const int n = states();
+  const int t_count = static_cast<int>(observations.cols());
+  if (t_count == 0) return 0.0;
+  Eigen::MatrixXd& log_b = workspace->log_b;
+  Eigen::MatrixXd& log_alpha = workspace->log_alpha;
+  log_b.resize(n, t_count);
+  log_alpha.resize(n, t_count);
+  for (int t = 0; t < t_count; ++t)
+    for (int j = 0; j < n; ++j) log_b(j, t) = emissions_[j].LogDensity(observations.col(t).data());
+  log_alpha.col(0) = log_initial_ + log_b.col(0);
+  for (int t = 1; t < t_count; ++t) {
+    const double* prev = log_alpha.col(t - 1).data();
+    for (int j = 0; j < n; ++j)
+      log_alpha(j, t) = LogSumExpPair(prev, log_transition_.col(j).data(), n) + log_b(j, t);
+  }
+  return LogSumExp(log_alpha.col(t_count - 1));
+}
+
 ViterbiResult Hmm::Viterbi(const Sequence& observations) const {
   const Eigen::MatrixXd log_b = EmissionLogLikelihoods(observations);
   const int n = states();

@@ -53,6 +53,13 @@ class Hmm {
   Eigen::MatrixXd Backward(const Sequence& observations) const;
   Eigen::MatrixXd BackwardFromEmissions(const Eigen::MatrixXd& log_b) const;
   double LogLikelihood(const Sequence& observations) const;
+  /// Buffers of LogLikelihood(observations, workspace): sized on the first call of a shape and
+  /// reused, so an online caller scoring same-sized windows allocates nothing per call.
+  struct Workspace {
+    Eigen::MatrixXd log_b, log_alpha;
+  };
+  /// The same as LogLikelihood(observations), computed in `workspace`.
+  double LogLikelihood(const Sequence& observations, Workspace* workspace) const;
   ViterbiResult Viterbi(const Sequence& observations) const;
   /// gamma_t(i) = P(q_t = i | O), states x T; columns sum to 1.
   Eigen::MatrixXd Posteriors(const Sequence& observations) const;

@@ -178,6 +178,15 @@ std::array<double, kPhaseCount> SpottingModel::LogLikelihoods(const Sequence& wi
   return out;
 }
 
+std::array<double, kPhaseCount> SpottingModel::LogLikelihoods(
+    const Sequence& window, std::array<Hmm::Workspace, kPhaseCount>* workspaces) const {
+  POINTING_CHECK(workspaces != nullptr, "SpottingModel::LogLikelihoods: null workspaces");
+  std::array<double, kPhaseCount> out{};
+  for (int c = 0; c < kPhaseCount; ++c)
+    out[c] = models_[c].LogLikelihood(window, &(*workspaces)[c]);
+  return out;
+}
+
 Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelihoods) const {
   int best = 0;
   const auto& prior = options_.log_prior;
@@ -195,7 +204,7 @@ FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim)
 void FeatureWindow::Reset() { head_ = size_ = 0; }
 
 void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm,
-                         const Eigen::VectorXd& extra) {
+                         const Eigen::Ref<const Eigen::VectorXd>& extra) {
   POINTING_CHECK(extra.size() == extra_dim_, "FeatureWindow::Push: extra has the wrong size");
   if (!std::isfinite(time_s) || !position_arm.allFinite() || !extra.allFinite()) return;
   if (size_ > 0 && time_s <= At(size_ - 1).first) return;
@@ -215,14 +224,22 @@ void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm,
 }
 
 std::optional<Sequence> FeatureWindow::Window() const {
-  if (size_ == 0) return std::nullopt;
+  Sequence features;
+  if (!WindowInto(&features)) return std::nullopt;
+  return features;
+}
+
+bool FeatureWindow::WindowInto(Sequence* out) const {
+  POINTING_CHECK(out != nullptr, "FeatureWindow::WindowInto: null output");
+  if (size_ == 0) return false;
   const int n = window_frames_;
   const double t_end = At(size_ - 1).first;
   const double dt = 1.0 / model_fps_;
   const double t_start = t_end - n * dt;
   constexpr double kSlack = 1e-6;  // seconds: timestamps written with finite precision
-  if (At(0).first > t_start + kSlack) return std::nullopt;
-  Eigen::MatrixXd p(3 + extra_dim_, n + 1);
+  if (At(0).first > t_start + kSlack) return false;
+  Eigen::MatrixXd& p = resampled_;
+  p.resize(3 + extra_dim_, n + 1);
   size_t k = 0;
   for (int i = 0; i <= n; ++i) {
     const double t = t_start + i * dt;
@@ -236,13 +253,14 @@ std::optional<Sequence> FeatureWindow::Window() const {
       p.col(i) = (1.0 - w) * p0 + w * p1;
     }
   }
-  Sequence features(6 + extra_dim_, n);
+  Sequence& features = *out;
+  features.resize(6 + extra_dim_, n);
   for (int i = 0; i < n; ++i) {
     features.block<3, 1>(0, i) = p.block<3, 1>(0, i + 1);
     features.block<3, 1>(3, i) = (p.block<3, 1>(0, i + 1) - p.block<3, 1>(0, i)) * model_fps_;
     if (extra_dim_ > 0) features.col(i).tail(extra_dim_) = p.col(i + 1).tail(extra_dim_);
   }
-  return features;
+  return true;
 }
 
 }  // namespace pointing::hmm

@@ -111,6 +111,9 @@ class SpottingModel {
   const std::array<Hmm, kPhaseCount>& models() const { return models_; }
   /// log p(O | lambda_C) for each class (eq. 7-8).
   std::array<double, kPhaseCount> LogLikelihoods(const Sequence& window) const;
+  /// The same in the caller's buffers (one per class; allocation-free once sized).
+  std::array<double, kPhaseCount> LogLikelihoods(
+      const Sequence& window, std::array<Hmm::Workspace, kPhaseCount>* workspaces) const;
   /// C_max = argmax_C p(O | lambda_C) + log_prior_C (eq. 6 when the prior is zero).
   Phase Classify(const std::array<double, kPhaseCount>& log_likelihoods) const;
 
@@ -157,9 +160,12 @@ class FeatureWindow {
   /// Appends one stage-1 position (arm frame, metres) and the extra rows. Times must increase; a
   /// time that does not (a repeated frame) and non-finite values are ignored.
   void Push(double time_s, const Eigen::Vector3d& position_arm,
-            const Eigen::VectorXd& extra = Eigen::VectorXd());
+            const Eigen::Ref<const Eigen::VectorXd>& extra = Eigen::VectorXd());
   /// (6 + extra_dim) x window_frames features, or nullopt while the history is too short.
   std::optional<Sequence> Window() const;
+  /// The same into `features` (resized only when its shape differs: allocation-free online);
+  /// false, `features` untouched, while the history is too short.
+  bool WindowInto(Sequence* features) const;
   double model_fps() const { return model_fps_; }
   int window_frames() const { return window_frames_; }
 
@@ -175,6 +181,7 @@ class FeatureWindow {
   // The history, a ring of size_ samples from head_: grows to its steady size once, then Push
   // allocates nothing.
   std::vector<Sample> ring_;
+  mutable Eigen::MatrixXd resampled_;  // WindowInto's scratch: positions at the window's times
   std::size_t head_ = 0;
   std::size_t size_ = 0;
 };

@@ -37,7 +37,9 @@ std::unique_ptr<hmm::Cascade> Load(const std::filesystem::path& dir,
       hmm::LoadHemisphereModel(dir / hmm::kHemisphereFile));
   auto stage2 =
       std::make_shared<const hmm::SpottingModel>(hmm::LoadSpottingModel(dir / hmm::kSpottingFile));
-  return std::make_unique<hmm::Cascade>(std::move(stage1), std::move(stage2), options);
+  hmm::CascadeOptions online = options;
+  online.output_window = false;  // the phase is all we need: no per-frame copy of the window
+  return std::make_unique<hmm::Cascade>(std::move(stage1), std::move(stage2), online);
 }
 
 }  // namespace
