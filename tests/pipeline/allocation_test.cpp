@@ -1,16 +1,21 @@
 // Issue 8: no heap allocation per frame in the steady state by the project's own code, shown by a
-// counting global operator new (this test is its own executable because of that).
+// counting global operator new and, outside the sanitizer build, counting malloc, calloc,
+// realloc, posix_memalign and aligned_alloc (Eigen's dynamic matrices allocate there). This test
+// is its own executable because of that.
 //
 // The onboard chain of pointing-robot / pointing-bench runs on a rendered take (subject 1 of
-// seed 1 at 30 frames/s, 320x240); after a warm-up every operator new during each stage is
+// seed 1 at 30 frames/s, 320x240); after a warm-up every allocation during each stage is
 // counted and its call site recorded. OpenCV's internal buffers (cv::Mat data goes through
-// cv::fastMalloc, not operator new) are out of scope. The stages owned by src/direction and
+// cv::fastMalloc) are out of scope: a site whose allocating caller is in an OpenCV library is
+// listed as OpenCV-internal. The stages owned by src/direction and
 // src/pipeline must not allocate at all (pipeline_allocation_test); the other stages' allocations
 // are printed with their call sites, and pipeline_allocation_chain_test asserts none by the
 // project's code in any stage.
 #include <cxxabi.h>
 #include <execinfo.h>
 #include <gtest/gtest.h>
+#include <cerrno>
+#include <cstdlib>
 
 #include <cstdlib>
 #include <iostream>
@@ -38,18 +43,65 @@ int sites = 0;
 void* site_frames[kMaxSites][kDepth];
 int site_depth[kMaxSites];
 
-void* Allocate(std::size_t n) {
+void Record() {
   if (counting && !recording) {
     recording = true;
     ++allocations;
     if (sites < kMaxSites) site_depth[sites] = backtrace(site_frames[sites], kDepth), ++sites;
     recording = false;
   }
-  void* p = std::malloc(n ? n : 1);
+}
+
+}  // namespace
+
+// malloc and its relatives are counted too (Eigen's dynamic matrices and C code allocate there),
+// by interposing glibc's; not under AddressSanitizer, whose allocator replaces them.
+#if defined(__SANITIZE_ADDRESS__)
+#define POINTING_COUNT_MALLOC 0
+namespace {
+void* RawMalloc(std::size_t n) { return std::malloc(n); }
+}  // namespace
+#else
+#define POINTING_COUNT_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t n);
+void* __libc_calloc(std::size_t count, std::size_t n);
+void* __libc_realloc(void* p, std::size_t n);
+void* __libc_memalign(std::size_t alignment, std::size_t n);
+void* malloc(std::size_t n) {
+  Record();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t count, std::size_t n) {
+  Record();
+  return __libc_calloc(count, n);
+}
+void* realloc(void* p, std::size_t n) {
+  Record();
+  return __libc_realloc(p, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+  Record();
+  *out = __libc_memalign(alignment, n);
+  return *out ? 0 : ENOMEM;
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  Record();
+  return __libc_memalign(alignment, n);
+}
+}
+namespace {
+void* RawMalloc(std::size_t n) { return __libc_malloc(n); }
+}  // namespace
+#endif
+
+namespace {
+void* Allocate(std::size_t n) {
+  Record();
+  void* p = RawMalloc(n ? n : 1);  // counted once, here
   if (!p) throw std::bad_alloc();
   return p;
 }
-
 }  // namespace
 
 void* operator new(std::size_t n) { return Allocate(n); }
@@ -93,8 +145,11 @@ std::multimap<long, std::string, std::greater<>> CallSites() {
       // -rdynamic exports them and OpenCV's own calls bind to them (e.g. its std::vector growth).
       const std::string name = Demangle(symbols[k]);
       if (raw.find("libstdc++") != std::string::npos || raw.find("Allocate") != std::string::npos ||
-          raw.find("_Znwm") != std::string::npos || raw.find("_Znam") != std::string::npos ||
-          name.rfind("std::", 0) == 0 || name.rfind("__gnu_cxx::", 0) == 0)
+          raw.find("libc.so") != std::string::npos || raw.find("Record") != std::string::npos ||
+          name == "malloc" || name == "calloc" || name == "realloc" || name == "posix_memalign" ||
+          name == "aligned_alloc" || raw.find("_Znwm") != std::string::npos ||
+          raw.find("_Znam") != std::string::npos || name.rfind("std::", 0) == 0 ||
+          name.rfind("__gnu_cxx::", 0) == 0)
         continue;
       opencv = raw.find("libopencv") != std::string::npos;
       break;
@@ -102,7 +157,7 @@ std::multimap<long, std::string, std::greater<>> CallSites() {
     for (int k = 1; k < site_depth[i] && symbols; ++k) {
       const std::string name = Demangle(symbols[k]);
       if (name.find("pointing::") != std::string::npos &&
-          name.find("Allocate") == std::string::npos) {
+          name.find("Allocate") == std::string::npos && name.find("Record") == std::string::npos) {
         site = name.substr(0, 160);
         break;
       }
@@ -117,7 +172,7 @@ std::multimap<long, std::string, std::greater<>> CallSites() {
 }
 
 struct StageCount {
-  long allocations = 0;  ///< all operator new calls
+  long allocations = 0;  ///< all operator new and (outside the sanitizers) malloc-family calls
   long own = 0;          ///< those not made inside OpenCV
   std::multimap<long, std::string, std::greater<>> sites;
 };
