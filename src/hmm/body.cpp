@@ -61,16 +61,14 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
     const double h_head = (*head - *options_.floor_point_camera).dot(up);
     const double measured = std::clamp(h_head / options_.face_height_ratio, options_.min_height_m,
                                        options_.max_height_m);
-    if (!advance) {
-      height = height_m_.value_or(measured);
-    } else if (!height_m_) {
+    if (advance && !height_m_) {
       height_m_ = measured;
-    } else {
+    } else if (advance) {
       const double dt = std::clamp(frame.time_s - last_time_s_, 0.0, 1.0);
       const double alpha = 1.0 - std::exp(-dt / std::max(1e-3, options_.height_time_constant_s));
       *height_m_ += alpha * (measured - *height_m_);
     }
-    if (advance) height = *height_m_;
+    height = height_m_.value_or(measured);
   }
   if (advance) last_time_s_ = frame.time_s;
 

@@ -60,34 +60,42 @@ Hmm::Hmm(Eigen::VectorXd initial, Eigen::MatrixXd transition,
   log_transition_ = SafeLog(transition_);
 }
 
-Eigen::MatrixXd Hmm::EmissionLogLikelihoods(const Sequence& observations) const {
+void Hmm::EmissionLogLikelihoodsInto(const Sequence& observations, Eigen::MatrixXd* log_b) const {
   POINTING_CHECK(observations.rows() == dim(), "observation dimension must equal the model's");
   POINTING_CHECK(observations.allFinite(), "observations must be finite (skip NaN frames)");
   const int n = states();
   const int t_count = static_cast<int>(observations.cols());
-  Eigen::MatrixXd log_b(n, t_count);
+  log_b->resize(n, t_count);
   for (int t = 0; t < t_count; ++t)
-    for (int j = 0; j < n; ++j) log_b(j, t) = emissions_[j].LogDensity(observations.col(t).data());
+    for (int j = 0; j < n; ++j)
+      (*log_b)(j, t) = emissions_[j].LogDensity(observations.col(t).data());
+}
+
+Eigen::MatrixXd Hmm::EmissionLogLikelihoods(const Sequence& observations) const {
+  Eigen::MatrixXd log_b;
+  EmissionLogLikelihoodsInto(observations, &log_b);
   return log_b;
 }
 
-ForwardResult Hmm::ForwardFromEmissions(const Eigen::MatrixXd& log_b) const {
+double Hmm::ForwardInto(const Eigen::MatrixXd& log_b, Eigen::MatrixXd* log_alpha_out) const {
   const int n = states();
   const int t_count = static_cast<int>(log_b.cols());
-  ForwardResult r;
-  r.log_alpha.resize(n, t_count);
-  if (t_count == 0) {
-    r.log_likelihood = 0.0;
-    return r;
-  }
-  r.log_alpha.col(0) = log_initial_ + log_b.col(0);
+  Eigen::MatrixXd& log_alpha = *log_alpha_out;
+  log_alpha.resize(n, t_count);
+  if (t_count == 0) return 0.0;
+  log_alpha.col(0) = log_initial_ + log_b.col(0);
   // Column j of log A holds log a_ij over i: contiguous in Eigen's column-major storage.
   for (int t = 1; t < t_count; ++t) {
-    const double* prev = r.log_alpha.col(t - 1).data();
+    const double* prev = log_alpha.col(t - 1).data();
     for (int j = 0; j < n; ++j)
-      r.log_alpha(j, t) = LogSumExpPair(prev, log_transition_.col(j).data(), n) + log_b(j, t);
+      log_alpha(j, t) = LogSumExpPair(prev, log_transition_.col(j).data(), n) + log_b(j, t);
   }
-  r.log_likelihood = LogSumExp(r.log_alpha.col(t_count - 1));
+  return LogSumExp(log_alpha.col(t_count - 1));
+}
+
+ForwardResult Hmm::ForwardFromEmissions(const Eigen::MatrixXd& log_b) const {
+  ForwardResult r;
+  r.log_likelihood = ForwardInto(log_b, &r.log_alpha);
   return r;
 }
 
@@ -121,25 +129,8 @@ double Hmm::LogLikelihood(const Sequence& observations) const {
 
 double Hmm::LogLikelihood(const Sequence& observations, Workspace* workspace) const {
   POINTING_CHECK(workspace != nullptr, "Hmm::LogLikelihood: null workspace");
-  POINTING_CHECK(observations.rows() == dim(), "observation dimension must equal the model's");
-  POINTING_CHECK(observations.allFinite(), "observations must be finite (skip NaN frames)");
-  // The same arithmetic as EmissionLogLikelihoods + ForwardFromEmissions, in reused buffers.
-  const int n = states();
-  const int t_count = static_cast<int>(observations.cols());
-  if (t_count == 0) return 0.0;
-  Eigen::MatrixXd& log_b = workspace->log_b;
-  Eigen::MatrixXd& log_alpha = workspace->log_alpha;
-  log_b.resize(n, t_count);
-  log_alpha.resize(n, t_count);
-  for (int t = 0; t < t_count; ++t)
-    for (int j = 0; j < n; ++j) log_b(j, t) = emissions_[j].LogDensity(observations.col(t).data());
-  log_alpha.col(0) = log_initial_ + log_b.col(0);
-  for (int t = 1; t < t_count; ++t) {
-    const double* prev = log_alpha.col(t - 1).data();
-    for (int j = 0; j < n; ++j)
-      log_alpha(j, t) = LogSumExpPair(prev, log_transition_.col(j).data(), n) + log_b(j, t);
-  }
-  return LogSumExp(log_alpha.col(t_count - 1));
+  EmissionLogLikelihoodsInto(observations, &workspace->log_b);
+  return ForwardInto(workspace->log_b, &workspace->log_alpha);
 }
 
 ViterbiResult Hmm::Viterbi(const Sequence& observations) const {

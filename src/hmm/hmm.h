@@ -65,6 +65,9 @@ class Hmm {
   Eigen::MatrixXd Posteriors(const Sequence& observations) const;
 
  private:
+  // The two halves of LogLikelihood into caller-owned buffers (resized only on a new shape).
+  void EmissionLogLikelihoodsInto(const Sequence& observations, Eigen::MatrixXd* log_b) const;
+  double ForwardInto(const Eigen::MatrixXd& log_b, Eigen::MatrixXd* log_alpha) const;
   Eigen::VectorXd initial_;
   Eigen::MatrixXd transition_;
   std::vector<GaussianMixture> emissions_;
