@@ -119,7 +119,8 @@ std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
     const Eigen::Vector3d& shoulder = est->Shoulder(hand);
     const Eigen::Matrix3d r = est->ArmFrame(hand);
     const double radius = est->arm_length_m;
-    const auto ideal = ExitPoint(*frame.head_camera, *label.target_point, shoulder, radius);
+    const Eigen::Vector3d head = est->head_camera.value_or(*frame.head_camera);
+    const auto ideal = ExitPoint(head, *label.target_point, shoulder, radius);
     if (!ideal) continue;
     hmm::HemisphereSample s;
     s.observation_arm = r.transpose() * (*observed - shoulder) / radius;

@@ -76,6 +76,9 @@ class Base : public DirectionEstimator {
     if (!from || !through) return std::nullopt;
     return Ray::Through(*from, *through, options_.min_ray_length_m);
   }
+  static const std::optional<Eigen::Vector3d>& BodyHead(const DirectionInput& in) {
+    return in.body_head ? in.body_head : in.parts.head;
+  }
   std::string_view name_;
   EstimatorOptions options_;
 };
@@ -115,7 +118,7 @@ class Projection final : public Base {
     const auto& hand = in.parts.Hand(side);
     if (!shoulder || !hand) return std::nullopt;
     const double radius = in.arm_length_m.value_or(options_.arm_length_m);
-    return Line(in.parts.head, ProjectOntoHemisphere(*shoulder, *hand, radius));  // eq. 2
+    return Line(BodyHead(in), ProjectOntoHemisphere(*shoulder, *hand, radius));  // eq. 2
   }
 };
 
@@ -124,7 +127,7 @@ class Hmm final : public Base {
   Hmm(std::string_view name, const EstimatorOptions& options, bool posterior)
       : Base(name, options), posterior_(posterior) {}
   std::optional<Ray> Estimate(const DirectionInput& in) const override {
-    return Line(in.parts.head, posterior_ ? in.mapped_hand_posterior : in.mapped_hand);
+    return Line(BodyHead(in), posterior_ ? in.mapped_hand_posterior : in.mapped_hand);
   }
 
  private:

@@ -53,6 +53,10 @@ struct DirectionInput {
   std::optional<Eigen::Vector3d> mapped_hand_posterior;
   /// Arm length estimated upstream (e.g. by the cascade), metres; overrides the option.
   std::optional<double> arm_length_m;
+  /// The head as the body estimate filtered it (hmm::BodyOptions::head_time_constant_s), camera
+  /// frame, metres: the origin of `projection`, `hmm` and `hmm_posterior` when given (their
+  /// shoulders and mapped hands were placed from it). The baselines keep parts.head.
+  std::optional<Eigen::Vector3d> body_head;
 };
 
 /// The hand that is most extended (farthest from its shoulder, else from the head); kNone when

@@ -35,20 +35,40 @@ BodyEstimator::BodyEstimator(const BodyOptions& options) : options_(options) {
   POINTING_CHECK(!options_.floor_normal_camera || options_.floor_normal_camera->norm() > 0,
                  "BodyOptions.floor_normal_camera must be non-zero");
   POINTING_CHECK(options_.default_height_m > 0, "BodyOptions.default_height_m must be > 0");
+  POINTING_CHECK(options_.head_time_constant_s >= 0,
+                 "BodyOptions.head_time_constant_s must be >= 0");
+  POINTING_CHECK(options_.head_reset_distance_m > 0,
+                 "BodyOptions.head_reset_distance_m must be > 0");
   Reset();
 }
 
 void BodyEstimator::Reset() {
   hand_ = options_.handedness == Hand::kLeft ? Hand::kLeft : Hand::kRight;
   height_m_.reset();
+  head_camera_.reset();
   last_time_s_ = 0.0;
 }
 
 std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool advance) {
-  const auto head = Finite(frame.head_camera);
+  const auto raw_head = Finite(frame.head_camera);
   const auto left_s = Finite(frame.left_shoulder_camera);
   const auto right_s = Finite(frame.right_shoulder_camera);
-  if (!head && !(left_s && right_s)) return std::nullopt;
+  if (!raw_head && !(left_s && right_s)) return std::nullopt;
+  const double dt = std::clamp(frame.time_s - last_time_s_, 0.0, 1.0);
+
+  // Head: low-pass filtered on the advancing frames; held between them.
+  std::optional<Eigen::Vector3d> head = raw_head;
+  if (raw_head && options_.head_time_constant_s > 0) {
+    const bool restart =
+        !head_camera_ || (*raw_head - *head_camera_).norm() > options_.head_reset_distance_m;
+    if (advance && restart) {
+      head_camera_ = *raw_head;
+    } else if (advance) {
+      *head_camera_ +=
+          (1.0 - std::exp(-dt / options_.head_time_constant_s)) * (*raw_head - *head_camera_);
+    }
+    if (!restart || advance) head = head_camera_;
+  }
   const bool use_floor = options_.floor_point_camera && options_.floor_normal_camera;
   const Eigen::Vector3d up =
       (use_floor ? *options_.floor_normal_camera : options_.up_camera).normalized();
@@ -64,7 +84,6 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
     if (advance && !height_m_) {
       height_m_ = measured;
     } else if (advance) {
-      const double dt = std::clamp(frame.time_s - last_time_s_, 0.0, 1.0);
       const double alpha = 1.0 - std::exp(-dt / std::max(1e-3, options_.height_time_constant_s));
       *height_m_ += alpha * (measured - *height_m_);
     }
@@ -90,6 +109,7 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
 
   BodyEstimate est;
   est.height_m = height;
+  est.head_camera = head;
   est.arm_length_m = options_.arm_length_ratio * height;
   est.camera_R_body.col(0) = right;
   est.camera_R_body.col(1) = up;

@@ -46,6 +46,14 @@ struct BodyOptions {
   double max_height_m = 2.1;
   /// Time constant of the height estimate's low-pass filter, seconds (depth noise on the head).
   double height_time_constant_s = 1.0;
+  /// Time constant of the head position's low-pass filter, seconds; 0 = the raw head. Stereo
+  /// depth noise on the face (10 cm at 3 m, partly slow) passes into the estimated shoulders,
+  /// the stage-1 observation and the HMM rays' origin; a pointing person's head is nearly
+  /// still. The same constant as the height filter.
+  double head_time_constant_s = 1.0;
+  /// The filtered head restarts at the raw one when they are farther apart than this, metres
+  /// (the person walks, or the track moved to someone else).
+  double head_reset_distance_m = 0.5;
   /// Prior pointing hand (meta.yml handedness); kNone = start with the right.
   Hand handedness = Hand::kNone;
   /// The other hand takes over when it is raised this much more than the current one, degrees
@@ -73,8 +81,11 @@ inline constexpr double kSepoConfirmingRaiseDeg = 110.0;
 
 struct BodyEstimate {
   Hand pointing_hand = Hand::kRight;
-  Eigen::Vector3d shoulder_camera = Eigen::Vector3d::Zero();        ///< pointing shoulder
-  Eigen::Vector3d hand_camera = Eigen::Vector3d::Zero();            ///< observed pointing hand
+  Eigen::Vector3d shoulder_camera = Eigen::Vector3d::Zero();  ///< pointing shoulder
+  Eigen::Vector3d hand_camera = Eigen::Vector3d::Zero();      ///< observed pointing hand
+  /// The low-pass filtered head the shoulders were placed from (BodyOptions::
+  /// head_time_constant_s); nullopt when the frame has no head (shoulders only).
+  std::optional<Eigen::Vector3d> head_camera;
   Eigen::Vector3d left_shoulder_camera = Eigen::Vector3d::Zero();   ///< observed or estimated
   Eigen::Vector3d right_shoulder_camera = Eigen::Vector3d::Zero();  ///< observed or estimated
   bool hand_observed = false;      ///< false: no finite hand this frame
@@ -109,6 +120,7 @@ class BodyEstimator {
   BodyOptions options_;
   Hand hand_;
   std::optional<double> height_m_;
+  std::optional<Eigen::Vector3d> head_camera_;  ///< filtered head, camera frame, metres
   double last_time_s_ = 0.0;
 };
 

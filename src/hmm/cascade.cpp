@@ -105,7 +105,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   bool tick = ModelTick(frame.time_s, period, &next_tick_s_);
   tick = tick || !options_.model_rate_stages || !last_step_;
 
-  const Eigen::Vector3d& head = *frame.head_camera;
+  const Eigen::Vector3d head = body->head_camera.value_or(*frame.head_camera);
   const double radius = body->arm_length_m;
   const Eigen::Matrix3d& r = body->camera_R_arm;
   const Eigen::Vector3d observation_arm =

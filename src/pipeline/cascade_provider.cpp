@@ -89,6 +89,7 @@ PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
   e.mapped_hand_posterior_camera = out.mapped_hand_posterior_camera;
   if (out.body) {
     e.shoulder_camera = out.body->shoulder_camera;
+    e.head_camera = out.body->head_camera;
     e.arm_length_m =
         out.body->arm_length_m > 0.0 ? std::optional(out.body->arm_length_m) : std::nullopt;
   }

@@ -73,6 +73,7 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
   in.mapped_hand = estimate.mapped_hand_camera;
   in.mapped_hand_posterior = estimate.mapped_hand_posterior_camera;
   in.arm_length_m = estimate.arm_length_m;
+  in.body_head = estimate.head_camera;
   if (estimate.shoulder_camera) {
     if (in.pointing_hand == dataset::Hand::kLeft && !in.parts.left_shoulder)
       in.parts.left_shoulder = estimate.shoulder_camera;

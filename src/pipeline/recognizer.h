@@ -29,6 +29,7 @@ struct PhaseEstimate {
   std::optional<Eigen::Vector3d> mapped_hand_posterior_camera;  ///< stage-1 posterior hand
   std::optional<Eigen::Vector3d> shoulder_camera;  ///< the pointing shoulder, when estimated
   std::optional<double> arm_length_m;              ///< estimated arm length, metres
+  std::optional<Eigen::Vector3d> head_camera;      ///< the body estimate's filtered head
   /// log p(O | lambda) for non_gesture, move_to, point_to (the paper's Fig. 16), if known.
   std::optional<std::array<double, 3>> log_likelihoods;
 };

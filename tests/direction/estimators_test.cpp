@@ -86,6 +86,27 @@ TEST(DirectionEstimator, LinesRunThroughTheirParts) {
   EXPECT_LT(through(*post, *in.mapped_hand_posterior), 1e-12);
 }
 
+// The stage-1 estimators start where their shoulders and mapped hands were placed from (the body
+// estimate's filtered head); the baselines keep the tracked head.
+TEST(DirectionEstimator, BodyHeadIsTheOriginOfTheStageOneEstimatorsOnly) {
+  std::mt19937 rng(7);
+  DirectionInput in = RandomInput(rng);
+  in.body_head = *in.parts.head + Eigen::Vector3d(0.01, -0.02, 0.12);
+  for (const char* name : {"projection", "hmm", "hmm_posterior"}) {
+    const auto ray = MakeEstimator(name)->Estimate(in);
+    ASSERT_TRUE(ray) << name;
+    EXPECT_LT((ray->origin - *in.body_head).norm(), 1e-12) << name;
+  }
+  for (const char* name : {"head_hand", "shoulder_hand", "elbow_hand"}) {
+    const auto ray = MakeEstimator(name)->Estimate(in);
+    ASSERT_TRUE(ray) << name;
+    EXPECT_GT((ray->origin - *in.body_head).norm(), 0.1) << name;
+  }
+  in.parts.head.reset();  // the filtered head alone is enough for the stage-1 estimators
+  EXPECT_TRUE(MakeEstimator("hmm")->Estimate(in));
+  EXPECT_FALSE(MakeEstimator("head_hand")->Estimate(in));
+}
+
 TEST(DirectionEstimator, MissingPartsGiveNullopt) {
   std::mt19937 rng(2);
   DirectionInput in = RandomInput(rng);

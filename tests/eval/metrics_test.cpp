@@ -172,6 +172,33 @@ TEST(Metrics, DirectionErrorsPerScaleAndEstimator) {
   EXPECT_EQ(m.direction_frames.at("large").at("head_hand"), 2);
 }
 
+// Every estimator is scored on the same frames: a frame the cascade carried (the pointing hand not
+// seen, its old ray repeated) counts for no estimator's direction error.
+TEST(Metrics, CarriedFramesCountForNoDirectionError) {
+  TakeRecord take;
+  const Eigen::Vector3d target(0, 0, 3);
+  for (int i = 0; i < 2; ++i) {
+    FrameRecord f = Frame(i, Phase::kPointTo, Phase::kPointTo);
+    f.label.scale = Scale::kLarge;
+    f.label.target_point = target;
+    f.carried = i == 1;
+    f.true_azimuth_arm_deg = 90.0;
+    f.true_elevation_arm_deg = 90.0;
+    f.rays[EstimatorIndex("hmm")] =
+        direction::Ray::FromDirection(Eigen::Vector3d::Zero(), FromAzEl(i == 0 ? 4 : 40, 0));
+    take.frames.push_back(f);
+  }
+  const std::vector<TakeRecord> takes = {take};
+  const Metrics m = ComputeMetrics(takes);
+  EXPECT_NEAR(*m.direction_error_deg.at("large").at("hmm"), 4.0, 1e-9);
+  EXPECT_EQ(m.direction_frames.at("large").at("hmm"), 1);
+  std::int64_t binned = 0;
+  for (const auto& bin : PerDirection(takes)) {
+    if (bin.estimator == "hmm" && bin.axis == "azimuth") binned += bin.frames;
+  }
+  EXPECT_EQ(binned, 1);
+}
+
 TEST(Metrics, DelayOnCraftedOnsets) {
   TakeRecord take;
   const Phase N = Phase::kNonGesture, M = Phase::kMoveTo, P = Phase::kPointTo;

@@ -40,6 +40,41 @@ TEST(BodyEstimator, PicksTheRaisedHandWithHysteresis) {
   EXPECT_NEAR(mirrored.col(0).x(), 1.0, 1e-9);  // outward for the left arm = camera +x
 }
 
+// Stereo depth noise on a still head is averaged out of the head the shoulders are placed from;
+// a jump beyond head_reset_distance_m restarts the filter; frames that do not advance hold it.
+TEST(BodyEstimator, HeadFilterAveragesDepthNoiseAndRestartsAfterAJump) {
+  BodyEstimator filtered;  // head_time_constant_s = 1 s
+  BodyOptions raw_options;
+  raw_options.head_time_constant_s = 0.0;
+  BodyEstimator raw(raw_options);
+  const Eigen::Vector3d hand(-0.2, 0.45, 3.05);
+  double worst_filtered = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    BodyFrame f = Person(0.1 * i, hand);
+    f.head_camera->z() += (i % 2 == 0 ? 0.1 : -0.1);  // +-10 cm depth noise around 3 m
+    const auto e = filtered.Update(f);
+    const auto r = raw.Update(f);
+    ASSERT_TRUE(e && e->head_camera && r && r->head_camera);
+    EXPECT_LT((*r->head_camera - *f.head_camera).norm(), 1e-12);  // 0 s: the raw head
+    if (i >= 40) worst_filtered = std::max(worst_filtered, std::abs(e->head_camera->z() - 3.0));
+    // The shoulders follow the head they were placed from.
+    EXPECT_NEAR((e->right_shoulder_camera - *e->head_camera).norm(),
+                (r->right_shoulder_camera - *r->head_camera).norm(), 1e-9);
+  }
+  // An EMA with alpha = 1 - exp(-0.1) leaves 0.1 * alpha / (2 - alpha) = 5 mm of a +-10 cm
+  // alternation (plus the decayed start offset of 10 cm * exp(-4) = 1.8 mm by frame 40).
+  EXPECT_LT(worst_filtered, 0.01);
+  // A frame that does not advance sees the held head.
+  BodyFrame moved = Person(6.0, hand);
+  moved.head_camera->x() += 0.2;
+  const Eigen::Vector3d before = *filtered.Update(moved, /*advance=*/false)->head_camera;
+  EXPECT_LT(std::abs(before.x() - 0.0), 0.01);
+  // One metre away (the person walked, or another person): restart at the raw head.
+  BodyFrame jumped = Person(6.1, hand);
+  jumped.head_camera->x() += 1.0;
+  EXPECT_LT((*filtered.Update(jumped)->head_camera - *jumped.head_camera).norm(), 1e-12);
+}
+
 // SEPO's protocol: the other hand raised over the shoulder confirms and does not take over.
 TEST(BodyEstimator, UnderSepoTheConfirmingRaisedHandIsNotThePointingHand) {
   BodyFrame f = Person(0.0, Eigen::Vector3d(-0.35, 0.0, 2.5));  // right arm pointing forward-down

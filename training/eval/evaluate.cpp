@@ -117,6 +117,7 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     input.mapped_hand = out.mapped_hand_camera;
     input.mapped_hand_posterior = out.mapped_hand_posterior_camera;
     if (out.body && out.body->arm_length_m > 0) input.arm_length_m = out.body->arm_length_m;
+    if (out.body && !out.carried) input.body_head = out.body->head_camera;
     for (int e = 0; e < kEstimatorCount; ++e) f.rays[e] = estimators[e]->Estimate(input);
 
     if (label.target_point && out.body) {

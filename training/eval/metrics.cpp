@@ -142,7 +142,9 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
       }
 
       const int s = ScaleIndex(f.label.scale);
-      if (s < 0 || !f.label.target_point) continue;
+      // Every estimator on the same frames: those where the pointing hand is seen (a carried
+      // frame repeats an old ray; TSR, cursor and guidance still count it).
+      if (s < 0 || !f.label.target_point || f.carried) continue;
       for (int e = 0; e < kEstimatorCount; ++e) {
         if (!f.rays[e]) continue;
         const auto a = RayErrorDeg(*f.rays[e], *f.label.target_point);
@@ -194,7 +196,7 @@ std::vector<DirectionBin> PerDirection(std::span<const TakeRecord> takes, double
   };
   for (const TakeRecord& take : takes) {
     for (const FrameRecord& f : take.frames) {
-      if (f.label.phase != Phase::kPointTo || !f.label.target_point) continue;
+      if (f.label.phase != Phase::kPointTo || !f.label.target_point || f.carried) continue;
       const int s = ScaleIndex(f.label.scale);
       if (s < 0 || !f.true_azimuth_arm_deg || !f.true_elevation_arm_deg) continue;
       const std::array<double, 2> angles = {*f.true_azimuth_arm_deg, *f.true_elevation_arm_deg};
