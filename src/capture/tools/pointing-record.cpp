@@ -12,6 +12,7 @@
 
 #include "capture/stereo_source.h"
 #include "capture/take_writer.h"
+#include "capture/tools/source_stats_json.h"
 #include "common/cli.h"
 
 namespace po = boost::program_options;
@@ -94,16 +95,9 @@ int Run(int argc, char** argv) {
     nlohmann::json j = {{"out", out},
                         {"frames", writer.frames_written()},
                         {"frames_rejected", writer.frames_rejected()},
-                        {"pairs", s.pairs},
-                        {"unpaired_left", s.unpaired_left},
-                        {"unpaired_right", s.unpaired_right},
-                        {"dropped", s.dropped},
-                        {"timeouts", s.timeouts},
-                        {"skew_mean_ms", 1e3 * s.mean_skew_s()},
-                        {"skew_max_ms", 1e3 * s.max_skew_s},
-                        {"source_fps", s.source_fps()},
                         {"wall_s", elapsed},
                         {"error", failure}};
+    AddSourceStats(s, &j);
     std::cout << j.dump() << "\n";
   }
   if (!failure.empty()) {

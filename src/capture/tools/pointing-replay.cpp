@@ -18,6 +18,7 @@
 
 #include "capture/depth.h"
 #include "capture/stereo_source.h"
+#include "capture/tools/source_stats_json.h"
 #include "common/cli.h"
 
 namespace po = boost::program_options;
@@ -171,14 +172,6 @@ int Run(int argc, char** argv) {
   if (json) {
     nlohmann::json j = {{"source", uri},
                         {"frames", frames},
-                        {"pairs", s.pairs},
-                        {"unpaired_left", s.unpaired_left},
-                        {"unpaired_right", s.unpaired_right},
-                        {"dropped", s.dropped},
-                        {"timeouts", s.timeouts},
-                        {"skew_mean_ms", 1e3 * s.mean_skew_s()},
-                        {"skew_max_ms", 1e3 * s.max_skew_s},
-                        {"source_fps", s.source_fps()},
                         {"wall_s", wall_s},
                         {"fps", wall_s > 0 ? frames / wall_s : 0.0},
                         {"width", size.width},
@@ -187,6 +180,7 @@ int Run(int argc, char** argv) {
                         {"depth", depth},
                         {"depth_frames", depth_frames},
                         {"error", failure}};
+    AddSourceStats(s, &j);
     j["depth_density"] = depth_frames ? nlohmann::json(density) : nlohmann::json(nullptr);
     j["rectify_ms_mean"] = rectification && frames ? rectify_ms / frames : 0.0;
     j["depth_ms_mean"] = depth_frames ? depth_ms / depth_frames : 0.0;
