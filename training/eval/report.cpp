@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "common/check.h"
@@ -233,6 +235,24 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
     const auto p = paper.find(name);
     md << " | " << (p != paper.end() ? p->second.first : "") << " | "
        << (p != paper.end() ? p->second.second : "") << " |\n";
+  }
+  // The marker sessions (stage-1 training, 5 cm markers 10-20 deg apart) and the cascade sessions
+  // (room objects, the paper's TSR setting) behave very differently; show them apart.
+  std::map<std::string, std::vector<TakeRecord>> by_session;
+  for (const auto& f : s.folds) {
+    for (const auto& t : f.takes) by_session[t.session].push_back(t);
+  }
+  MetricsOptions mo;
+  mo.default_estimator = EstimatorIndex(options.default_estimator);
+  md << "\n## Per session\n\n| session | frames | prr | tsr (frames) | default large | default "
+        "small | head_hand large | head_hand small |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [session, takes] : by_session) {
+    const Metrics sm = ComputeMetrics(takes, mo);
+    const auto& d = sm.direction_error_deg;
+    md << "| " << session << " | " << sm.frames << " | " << Pct(sm.prr) << " | " << Pct(sm.tsr)
+       << " (" << sm.tsr_frames << ") | " << Num(d.at("large").at("default"), 1) << " | "
+       << Num(d.at("small").at("default"), 1) << " | " << Num(d.at("large").at("head_hand"), 1)
+       << " | " << Num(d.at("small").at("head_hand"), 1) << " |\n";
   }
   md << "\n## Per subject\n\n| subject | frames | prr | move_to recall | tsr | default large | "
         "default small | delay_s | train s | test s |\n|---|---|---|---|---|---|---|---|---|---|\n";
