@@ -191,6 +191,19 @@ TEST(Report, WritesEveryFile) {
   std::int64_t rows = 0;
   for (std::string line; std::getline(trace, line);) ++rows;
   EXPECT_EQ(rows, summary.overall.frames);
+  // report.md's per-session table covers every scored frame once.
+  std::ifstream md(dir / "report.md");
+  bool in_sessions = false;
+  std::int64_t session_frames = 0, sessions = 0;
+  for (std::string line; std::getline(md, line);) {
+    if (line.rfind("## ", 0) == 0) in_sessions = line == "## Per session";
+    if (!in_sessions || line.rfind("| ", 0) != 0 || line.rfind("| session", 0) == 0) continue;
+    const auto first = line.find(" | ");
+    session_frames += std::stoll(line.substr(first + 3));
+    ++sessions;
+  }
+  EXPECT_GE(sessions, 1);
+  EXPECT_EQ(session_frames, summary.overall.frames);
   fs::remove_all(dir);
 }
 
