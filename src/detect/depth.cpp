@@ -96,22 +96,34 @@ cv::Rect DepthProvider::Roi(const cv::Rect& roi, double z_near_m, double z_far_m
   const int num = RoundUp16(d_hi - d_lo + 1);
   const int half = options_.block_size / 2;
   // StereoBM leaves the first (min + num - 1 + half) columns of its input unmatched, so the crop
-  // extends that far to the left of the rectangle; rows get the half window.
-  const int x0 = std::max(0, clipped.x - (d_lo + num - 1) - half - 1);
+  // extends that far to the left of the rectangle (with match_left_border padded by
+  // replication where that is left of the image); rows get the half window.
+  const int want_x0 = clipped.x - (d_lo + num - 1) - half - 1;
+  const int pad = options_.match_left_border ? std::max(0, -want_x0) : 0;
+  const int x0 = std::max(0, want_x0);
   const int x1 = std::min(camera_.width, clipped.br().x + half + 1);
   const int y0 = std::max(0, clipped.y - half - 1);
   const int y1 = std::min(camera_.height, clipped.br().y + half + 1);
   const cv::Rect crop(x0, y0, x1 - x0, y1 - y0);
   out_.setTo(kUnknown);
-  if (crop.width <= num + options_.block_size || crop.height <= options_.block_size) {
+  if (crop.width + pad <= num + options_.block_size || crop.height <= options_.block_size) {
     *depth_m = out_;
     return clipped;
   }
-  View(&left_gray_buffer_, full, CV_8UC1, crop.size(), &left_gray_);
-  View(&right_gray_buffer_, full, CV_8UC1, crop.size(), &right_gray_);
-  View(&disparity_buffer_, full, CV_16SC1, crop.size(), &disparity_);
-  ToGray(left_, crop, &left_gray_);
-  ToGray(right_, crop, &right_gray_);
+  // Twice the image width holds any padded crop (pad < the image width).
+  const cv::Size padded_full(2 * camera_.width, camera_.height);
+  const cv::Size padded(crop.width + pad, crop.height);
+  View(&left_gray_buffer_, padded_full, CV_8UC1, padded, &left_gray_);
+  View(&right_gray_buffer_, padded_full, CV_8UC1, padded, &right_gray_);
+  View(&disparity_buffer_, padded_full, CV_16SC1, padded, &disparity_);
+  for (auto [image, gray] : {std::pair{&left_, &left_gray_}, std::pair{&right_, &right_gray_}}) {
+    cv::Mat inner = (*gray)(cv::Rect(pad, 0, crop.width, crop.height));
+    ToGray(*image, crop, &inner);
+    for (int r = 0; r < crop.height && pad > 0; ++r) {
+      auto* row = gray->ptr<std::uint8_t>(r);
+      std::fill(row, row + pad, row[pad]);
+    }
+  }
   bm_->setBlockSize(options_.block_size);
   bm_->setMinDisparity(d_lo);
   bm_->setNumDisparities(num);
@@ -119,10 +131,13 @@ cv::Rect DepthProvider::Roi(const cv::Rect& roi, double z_near_m, double z_far_m
   const double fb = camera_.focal_px * camera_.baseline_m;
   const int min_valid = d_lo * 16;
   for (int r = 0; r < clipped.height; ++r) {
-    const auto* d = disparity_.ptr<std::int16_t>(clipped.y - y0 + r) + (clipped.x - x0);
+    const auto* d = disparity_.ptr<std::int16_t>(clipped.y - y0 + r) + (clipped.x - x0 + pad);
     auto* out = out_.ptr<float>(r);
     for (int c = 0; c < clipped.width; ++c) {
-      if (d[c] > min_valid) out[c] = static_cast<float>(fb * 16.0 / d[c]);
+      // A match whose right window reaches into the padding is not one.
+      if (d[c] > min_valid && (pad == 0 || d[c] <= 16 * (clipped.x + c - half))) {
+        out[c] = static_cast<float>(fb * 16.0 / d[c]);
+      }
     }
   }
   *depth_m = out_;
@@ -165,17 +180,28 @@ void DepthProvider::Coarse(cv::Mat* depth_m, StereoCamera* coarse_camera) {
       std::max(0, static_cast<int>(std::floor(coarse.DisparityPx(options_.max_depth_m))));
   const int d_hi = static_cast<int>(std::ceil(coarse.DisparityPx(options_.min_depth_m)));
   const int num = RoundUp16(d_hi - d_lo + 1);
+  // StereoBM leaves its input's first (min + num - 1 + half) columns unmatched: with
+  // match_left_border the pair is padded on the left by that much.
+  const int coarse_half = options_.coarse_block_size / 2;
+  const int pad = options_.match_left_border ? d_lo + num + coarse_half : 0;
+  if (pad > 0) {
+    cv::copyMakeBorder(coarse_left_, coarse_left_padded_, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+    cv::copyMakeBorder(coarse_right_, coarse_right_padded_, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  }
   bm_->setBlockSize(options_.coarse_block_size);
   bm_->setMinDisparity(d_lo);
   bm_->setNumDisparities(num);
-  bm_->compute(coarse_left_, coarse_right_, disparity_);
+  bm_->compute(pad > 0 ? coarse_left_padded_ : coarse_left_,
+               pad > 0 ? coarse_right_padded_ : coarse_right_, disparity_);
   const double fb = coarse.focal_px * coarse.baseline_m;
   const int min_valid = d_lo * 16;
   for (int r = 0; r < size.height; ++r) {
-    const auto* d = disparity_.ptr<std::int16_t>(r);
+    const auto* d = disparity_.ptr<std::int16_t>(r) + pad;
     auto* out = coarse_out_.ptr<float>(r);
     for (int c = 0; c < size.width; ++c) {
-      out[c] = d[c] > min_valid ? static_cast<float>(fb * 16.0 / d[c]) : kUnknown;
+      out[c] = d[c] > min_valid && (pad == 0 || d[c] <= 16 * (c - coarse_half))
+                   ? static_cast<float>(fb * 16.0 / d[c])
+                   : kUnknown;
     }
   }
   *depth_m = coarse_out_;

@@ -29,6 +29,12 @@ struct DepthOptions {
   int coarse_factor = 2;
   /// Block size at the coarse resolution, pixels (odd).
   int coarse_block_size = 7;
+  /// Pad the pair on the left before matching, so that a pixel near the left border is
+  /// matched at the disparities its column allows: StereoBM otherwise leaves the first
+  /// (min + num - 1 + half) columns unknown, 72 px of a 320x240 frame in Coarse (a person at
+  /// the left border has no depth). Off by default (on for SEPO's set-up, docs/sepo.md: it
+  /// changes the 12-subject tracking figures).
+  bool match_left_border = false;
 };
 
 /// Per-frame depth queries. Not thread-safe (reuses its buffers between calls).
@@ -68,6 +74,7 @@ class DepthProvider {
   cv::Mat left_gray_, right_gray_, disparity_, out_;  // views into the buffers below
   cv::Mat left_gray_buffer_, right_gray_buffer_, disparity_buffer_, out_buffer_;
   cv::Mat coarse_left_, coarse_right_, coarse_out_;
+  cv::Mat coarse_left_padded_, coarse_right_padded_;  ///< the coarse pair padded on the left
 };
 
 }  // namespace pointing::detect

@@ -12,7 +12,8 @@ namespace pointing::detect {
 std::string PersonSegmentationSummary::BriefReport() const {
   std::ostringstream out;
   out << "components=" << components << " rejected size/shape/position=" << rejected_size << "/"
-      << rejected_shape << "/" << rejected_position << " valid_pixels=" << valid_pixels;
+      << rejected_shape << "/" << rejected_position << " accepted_cut=" << accepted_cut
+      << " valid_pixels=" << valid_pixels;
   return out.str();
 }
 
@@ -41,11 +42,17 @@ std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
   z_.setTo(0);
   cv::Mat& z = z_;
   const Eigen::Vector3d n = options.floor_normal.normalized();
+  first_known_.assign(rows, -1);
+  last_known_.assign(rows, -1);
   for (int r = 0; r < rows; ++r) {
     const float* in = depth_m.ptr<float>(r);
     float* out = z.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
       const float d = in[c];
+      if (d > 0.f) {
+        if (first_known_[r] < 0) first_known_[r] = c;
+        last_known_[r] = c;
+      }
       if (!(d >= options.min_depth_m && d <= options.max_depth_m)) continue;
       if (options.remove_floor) {
         const Eigen::Vector3d p = camera.Backproject(c, r, d);
@@ -96,8 +103,13 @@ std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
       const int box_w = cmax - cmin + 1, box_h = rmax - rmin + 1;
       const double width_m = box_w * median / camera.focal_px;
       const double height_m = box_h * median / camera.focal_px;
-      if (width_m < options.min_width_m || width_m > options.max_width_m ||
-          height_m < options.min_height_m || height_m > options.max_height_m) {
+      const bool side_cut = options.keep_cut_by_band && CutAtSide(label, cmin, rmin, box_w, box_h);
+      if (width_m < options.min_width_m && side_cut && rmin > 0 &&
+          height_m >= options.min_height_m && height_m <= options.max_height_m &&
+          TopHeightM(label, cmin, rmin, box_w, median, camera) >= options.min_cut_top_height_m) {
+        ++s.accepted_cut;
+      } else if (width_m < options.min_width_m || width_m > options.max_width_m ||
+                 height_m < options.min_height_m || height_m > options.max_height_m) {
         ++s.rejected_size;
         continue;
       }
@@ -125,13 +137,50 @@ std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
       person.width_m = width_m;
       person.height_m = height_m;
       person.pixels = static_cast<int>(depths.size());
-      person.touches_border = rmin == 0 || cmin == 0 || rmax == rows - 1 || cmax == cols - 1;
+      person.touches_border =
+          side_cut || rmin == 0 || cmin == 0 || rmax == rows - 1 || cmax == cols - 1;
       ++count_;
     }
   }
   std::sort(people_.begin(), people_.begin() + static_cast<std::ptrdiff_t>(count_),
             [](const PersonRegion& a, const PersonRegion& b) { return a.depth_m < b.depth_m; });
   return {people_.data(), count_};
+}
+
+namespace {
+constexpr int kMinBand = 2;  ///< unknown-depth band along the border, depth-image pixels
+}  // namespace
+
+bool PersonSegmenter::CutAtSide(int label, int c0, int r0, int box_w, int box_h) const {
+  // Cut when, in at least half of its rows, the component's leftmost (rightmost) pixel is the
+  // row's first (last) pixel with known depth and a band of unknown depth lies between it and
+  // the border: the body goes on where stereo cannot match. (A component at the border itself
+  // may have its head out of the view: a person walking out leaves an arm at the border.)
+  int rows_with_pixels = 0, left = 0, right = 0;
+  for (int r = r0; r < r0 + box_h; ++r) {
+    const int* row = labels_.ptr<int>(r);
+    int a = -1, b = -1;
+    for (int c = c0; c < c0 + box_w; ++c) {
+      if (row[c] != label) continue;
+      if (a < 0) a = c;
+      b = c;
+    }
+    if (a < 0) continue;
+    ++rows_with_pixels;
+    const int cols = labels_.cols;
+    left += a <= first_known_[r] + 1 && first_known_[r] >= kMinBand;
+    right += b >= last_known_[r] - 1 && last_known_[r] <= cols - 1 - kMinBand;
+  }
+  return 2 * std::max(left, right) >= rows_with_pixels;
+}
+
+double PersonSegmenter::TopHeightM(int label, int c0, int r0, int box_w, double depth_m,
+                                   const StereoCamera& camera) const {
+  const int* row = labels_.ptr<int>(r0);
+  int c = c0;
+  while (c < c0 + box_w - 1 && row[c] != label) ++c;
+  const Eigen::Vector3d top = camera.Backproject(c, r0, depth_m);
+  return options_.floor_normal.normalized().dot(top - options_.floor_point);
 }
 
 std::vector<PersonRegion> SegmentPersons(const cv::Mat& depth_m, const StereoCamera& camera,

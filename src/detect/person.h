@@ -47,6 +47,15 @@ struct PersonSegmenterOptions {
   double max_top_fraction = 0.6;
   /// Components with fewer pixels are not even measured (noise), pixels of the depth image.
   int min_pixels = 60;
+  /// With keep_cut_by_band, a component cut by a band of unknown depth along the left or right
+  /// image border (stereo cannot match the left image's first columns: at 320x240 and 1.7 m
+  /// the first 21 px) may be narrower than min_width_m if its top is at least
+  /// min_cut_top_height_m above the floor plane (a standing person's head; a table top is
+  /// 0.67-0.8 m). Not at the image border itself: there a person walking out leaves an arm
+  /// without the head. Off by default (on for SEPO's set-up, docs/sepo.md: it changes the
+  /// 12-subject tracking figures).
+  bool keep_cut_by_band = false;
+  double min_cut_top_height_m = 1.2;  ///< metres above the floor plane
 };
 
 /// A person candidate, in full-resolution pixels of the left image.
@@ -56,13 +65,16 @@ struct PersonRegion {
   double depth_m = 0.0;   ///< median depth of the component, metres
   double height_m = 0.0;  ///< metric extent of the box at depth_m
   double width_m = 0.0;
-  int pixels = 0;               ///< component size in depth-image pixels
-  bool touches_border = false;  ///< cut by the image border (too close or half out of view)
+  int pixels = 0;  ///< component size in depth-image pixels
+  /// Cut by the image border or by the unknown-depth band along it (too close or half out of
+  /// view).
+  bool touches_border = false;
 };
 
 struct PersonSegmentationSummary {
   int components = 0;      ///< components of at least min_pixels
   int rejected_size = 0;   ///< failed the height/width tests
+  int accepted_cut = 0;    ///< narrower than min_width_m, kept as cut by the border
   int rejected_shape = 0;  ///< failed the ratio or fill test
   int rejected_position = 0;
   int valid_pixels = 0;  ///< pixels with depth in range after floor removal
@@ -86,9 +98,18 @@ class PersonSegmenter {
   const PersonSegmenterOptions& options() const { return options_; }
 
  private:
+  /// Whether component `label` (box at c0, r0) is cut by an unknown-depth band at the left or
+  /// right border.
+  bool CutAtSide(int label, int c0, int r0, int box_w, int box_h) const;
+  /// Height above the floor plane of the component's top pixel at depth_m, metres.
+  double TopHeightM(int label, int c0, int r0, int box_w, double depth_m,
+                    const StereoCamera& camera) const;
+
   PersonSegmenterOptions options_;
   cv::Mat z_, labels_, coarse_mask_;
   std::vector<int> stack_;
+  /// Per row: the first and last column with known depth (any range); -1 for none.
+  std::vector<int> first_known_, last_known_;
   std::vector<float> depths_;
   std::vector<PersonRegion> people_;  ///< the first count_ are this call's, the rest spare
   std::size_t count_ = 0;
