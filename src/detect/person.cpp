@@ -43,16 +43,12 @@ std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
   cv::Mat& z = z_;
   const Eigen::Vector3d n = options.floor_normal.normalized();
   first_known_.assign(rows, -1);
-  last_known_.assign(rows, -1);
   for (int r = 0; r < rows; ++r) {
     const float* in = depth_m.ptr<float>(r);
     float* out = z.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
       const float d = in[c];
-      if (d > 0.f) {
-        if (first_known_[r] < 0) first_known_[r] = c;
-        last_known_[r] = c;
-      }
+      if (d > 0.f && first_known_[r] < 0) first_known_[r] = c;
       if (!(d >= options.min_depth_m && d <= options.max_depth_m)) continue;
       if (options.remove_floor) {
         const Eigen::Vector3d p = camera.Backproject(c, r, d);
@@ -103,7 +99,7 @@ std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
       const int box_w = cmax - cmin + 1, box_h = rmax - rmin + 1;
       const double width_m = box_w * median / camera.focal_px;
       const double height_m = box_h * median / camera.focal_px;
-      const bool side_cut = options.keep_cut_by_band && CutAtSide(label, cmin, rmin, box_w, box_h);
+      const bool side_cut = options.keep_cut_by_band && CutAtLeft(label, cmin, rmin, box_w, box_h);
       if (width_m < options.min_width_m && side_cut && rmin > 0 &&
           height_m >= options.min_height_m && height_m <= options.max_height_m &&
           TopHeightM(label, cmin, rmin, box_w, median, camera) >= options.min_cut_top_height_m) {
@@ -148,30 +144,25 @@ std::span<const PersonRegion> PersonSegmenter::Segment(const cv::Mat& depth_m,
 }
 
 namespace {
-constexpr int kMinBand = 2;  ///< unknown-depth band along the border, depth-image pixels
+constexpr int kMinBand = 2;  ///< unknown-depth band along the left border, depth-image pixels
 }  // namespace
 
-bool PersonSegmenter::CutAtSide(int label, int c0, int r0, int box_w, int box_h) const {
-  // Cut when, in at least half of its rows, the component's leftmost (rightmost) pixel is the
-  // row's first (last) pixel with known depth and a band of unknown depth lies between it and
-  // the border: the body goes on where stereo cannot match. (A component at the border itself
-  // may have its head out of the view: a person walking out leaves an arm at the border.)
-  int rows_with_pixels = 0, left = 0, right = 0;
+bool PersonSegmenter::CutAtLeft(int label, int c0, int r0, int box_w, int box_h) const {
+  // Cut when, in at least half of its rows, the component's leftmost pixel is the row's first
+  // pixel with known depth and a band of unknown depth lies between it and the border: the
+  // body goes on where stereo cannot match. (Not at the image border itself, where a person
+  // walking out leaves an arm without the head; not at the right border, whose unknown band is
+  // only the block matcher's half window.)
+  int rows_with_pixels = 0, cut = 0;
   for (int r = r0; r < r0 + box_h; ++r) {
     const int* row = labels_.ptr<int>(r);
-    int a = -1, b = -1;
-    for (int c = c0; c < c0 + box_w; ++c) {
-      if (row[c] != label) continue;
-      if (a < 0) a = c;
-      b = c;
-    }
-    if (a < 0) continue;
+    int a = c0;
+    while (a < c0 + box_w && row[a] != label) ++a;
+    if (a == c0 + box_w) continue;
     ++rows_with_pixels;
-    const int cols = labels_.cols;
-    left += a <= first_known_[r] + 1 && first_known_[r] >= kMinBand;
-    right += b >= last_known_[r] - 1 && last_known_[r] <= cols - 1 - kMinBand;
+    cut += a <= first_known_[r] + 1 && first_known_[r] >= kMinBand;
   }
-  return 2 * std::max(left, right) >= rows_with_pixels;
+  return 2 * cut >= rows_with_pixels;
 }
 
 double PersonSegmenter::TopHeightM(int label, int c0, int r0, int box_w, double depth_m,

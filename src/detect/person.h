@@ -47,8 +47,8 @@ struct PersonSegmenterOptions {
   double max_top_fraction = 0.6;
   /// Components with fewer pixels are not even measured (noise), pixels of the depth image.
   int min_pixels = 60;
-  /// With keep_cut_by_band, a component cut by a band of unknown depth along the left or right
-  /// image border (stereo cannot match the left image's first columns: at 320x240 and 1.7 m
+  /// With keep_cut_by_band, a component cut by a band of unknown depth along the left image
+  /// border (stereo cannot match the left image's first columns: at 320x240 and 1.7 m
   /// the first 21 px) may be narrower than min_width_m if its top is at least
   /// min_cut_top_height_m above the floor plane (a standing person's head; a table top is
   /// 0.67-0.8 m). Not at the image border itself: there a person walking out leaves an arm
@@ -98,9 +98,9 @@ class PersonSegmenter {
   const PersonSegmenterOptions& options() const { return options_; }
 
  private:
-  /// Whether component `label` (box at c0, r0) is cut by an unknown-depth band at the left or
-  /// right border.
-  bool CutAtSide(int label, int c0, int r0, int box_w, int box_h) const;
+  /// Whether component `label` (box at c0, r0) is cut by an unknown-depth band at the left
+  /// border.
+  bool CutAtLeft(int label, int c0, int r0, int box_w, int box_h) const;
   /// Height above the floor plane of the component's top pixel at depth_m, metres.
   double TopHeightM(int label, int c0, int r0, int box_w, double depth_m,
                     const StereoCamera& camera) const;
@@ -108,8 +108,8 @@ class PersonSegmenter {
   PersonSegmenterOptions options_;
   cv::Mat z_, labels_, coarse_mask_;
   std::vector<int> stack_;
-  /// Per row: the first and last column with known depth (any range); -1 for none.
-  std::vector<int> first_known_, last_known_;
+  /// Per row: the first column with known depth (any range); -1 for none.
+  std::vector<int> first_known_;
   std::vector<float> depths_;
   std::vector<PersonRegion> people_;  ///< the first count_ are this call's, the rest spare
   std::size_t count_ = 0;
