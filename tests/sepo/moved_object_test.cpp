@@ -12,54 +12,41 @@
 #include <map>
 
 #include "direction/estimators.h"
+#include "moved_take.h"
 #include "sepo/interface.h"
-#include "sim/sepo_scenes.h"
-#include "sim/simulator.h"
 
 namespace pointing::sepo {
 namespace {
 
 TEST(SepoMovedObject, TrackerFollowsTheCarriedObjectAndReportsLossWhenItLeavesTheView) {
-  sim::SimulatorOptions so;
-  so.subjects = 1;
-  so.seed = 1;
-  so.markers = false;
-  so.joints = true;
-  const sim::Simulator simulator(so);
-  const sim::Subject& subject = simulator.subjects().front();
-  sim::SepoSceneOptions options;
-  options.subjects = 1;
-  const sim::SepoTake take = sim::MakeSepoTakes(sim::SepoScenario::kMoved, subject, options).at(0);
-  ASSERT_TRUE(take.motion);
-  const sim::SimulatedTake simulated = simulator.Simulate(take.script);
-  const sim::StereoCameraModel& camera = simulator.camera();
-  const sim::RenderOptions render_options;
-  const std::uint64_t seed =
-      sim::ChooseSepoRenderSeed(take, simulated, camera, render_options, /*base_seed=*/7);
+  const MovedTake moved;
+  ASSERT_TRUE(moved.take.motion);
 
-  const StereoGeometry geometry{camera.focal_px, camera.cx_px, camera.cy_px, camera.baseline_m};
+  const StereoGeometry geometry{moved.camera.focal_px, moved.camera.cx_px, moved.camera.cy_px,
+                                moved.camera.baseline_m};
   SepoInterface sepo(geometry);
-  const auto& labels = *simulated.take.labels;
+  const auto& labels = *moved.simulated.take.labels;
 
   std::vector<SepoEvent> events;
   int initial_pixels = 0, checked = 0, lost_frame = -1, lost_visible = -1;
   double max_error_m = 0.0, sum_error_m = 0.0;
   sim::RenderSepoTake(
-      take, simulated, camera, render_options, seed,
+      moved.take, moved.simulated, moved.camera, moved.render_options, moved.render_seed,
       [&](std::size_t k, const sim::RenderedFrame& frame, const sim::SepoObjectTruth& truth) {
         if (k == 0) initial_pixels = truth.visible_pixels;
         SepoFrame f;
         f.frame = static_cast<std::int64_t>(k);
-        f.time_s = simulated.take.tracks[k].time_s;
-        f.body.parts = direction::BodyParts::FromTrackRow(simulated.take.tracks[k]);
+        f.time_s = moved.simulated.take.tracks[k].time_s;
+        f.body.parts = direction::BodyParts::FromTrackRow(moved.simulated.take.tracks[k]);
         f.body.phase = labels[k].phase;  // stand-in for the cascade's phase
-        f.body.pointing_hand = subject.handedness;
-        const dataset::TrackRow& truth_row = simulated.truth[k];
+        f.body.pointing_hand = moved.subject.handedness;
+        const dataset::TrackRow& truth_row = moved.simulated.truth[k];
         if (labels[k].target_point && truth_row.head) {
           direction::Ray ray = direction::Ray::FromDirection(
               *truth_row.head, *labels[k].target_point - *truth_row.head);
-          const auto& hand = subject.handedness == dataset::Hand::kLeft ? truth_row.left_hand
-                                                                        : truth_row.right_hand;
+          const auto& hand = moved.subject.handedness == dataset::Hand::kLeft
+                                 ? truth_row.left_hand
+                                 : truth_row.right_hand;
           ray.reach_m = hand ? (*hand - *truth_row.head).norm() : 0.0;
           f.ray_camera = ray;
         }

@@ -236,10 +236,15 @@ int Run(int argc, char** argv) {
   const detect::StereoCamera camera = pipeline::CameraOf(*calibration, rectification);
   track::BodyTrackerOptions tracker_options;
   tracker_options.seed = vm["seed"].as<std::uint64_t>();
-  track::BodyTracker tracker(camera, tracker_options);
   const std::string confirm = vm["confirm"].as<std::string>();
   if (confirm != "none" && confirm != "raise-other-hand")
     throw std::invalid_argument("--confirm must be none or raise-other-hand, not " + confirm);
+  if (confirm == "raise-other-hand") {
+    // SEPO's set-up: a person beside the table at the left border (docs/sepo.md).
+    tracker_options.depth.match_left_border = true;
+    tracker_options.person.keep_cut_by_band = true;
+  }
+  track::BodyTracker tracker(camera, tracker_options);
   hmm::CascadeOptions cascade_options;
   // SEPO's protocol: a hand raised over the shoulder confirms; it is not the pointing hand.
   if (confirm == "raise-other-hand")
