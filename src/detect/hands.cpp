@@ -30,6 +30,7 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
   blobs.clear();
   blobs.reserve(kMaxBlobs);
   values_.reserve(static_cast<std::size_t>(camera.width) * camera.height);
+  probe_skin_.reserve(static_cast<std::size_t>(camera.width));
   const double depth_hint_m = person.depth_m;
   mask_rect_ = skin.Classify(bgr, SearchRegion(person, camera), &scores_);
   if (mask_rect_.empty()) {
@@ -59,14 +60,26 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
     const cv::Rect local = (e & mask_rect_) - mask_rect_.tl();
     if (!local.empty()) mask_(local).setTo(0);
   }
+  // Rows whose point at the person's depth lies within floor_margin_m of the floor are cut; the
+  // columns with skin floor_probe_m lower still are remembered (the floor seen down there).
+  int cut_row = mask_rect_.height;
+  probe_skin_.assign(static_cast<std::size_t>(mask_rect_.width), 0);
   if (options_.remove_floor) {
-    // Rows whose point at the person's depth lies within floor_margin_m of the floor are cut.
     const Eigen::Vector3d n = options_.floor_normal.normalized();
+    bool probed = false;
     for (int r = 0; r < mask_rect_.height; ++r) {
       const double v = mask_rect_.y + r;
       const double u = mask_rect_.x + 0.5 * mask_rect_.width;
-      const Eigen::Vector3d p = camera.Backproject(u, v, depth_hint_m);
-      if (n.dot(p - options_.floor_point) < options_.floor_margin_m) mask_.row(r).setTo(0);
+      const double height_m = n.dot(camera.Backproject(u, v, depth_hint_m) - options_.floor_point);
+      if (height_m >= options_.floor_margin_m) continue;
+      cut_row = std::min(cut_row, r);
+      if (!probed && options_.floor_probe_m > 0.0 &&
+          height_m < options_.floor_margin_m - options_.floor_probe_m) {
+        const auto* mp = mask_.ptr<std::uint8_t>(r);
+        for (int c = 0; c < mask_rect_.width; ++c) probe_skin_[c] = mp[c];
+        probed = true;
+      }
+      mask_.row(r).setTo(0);
     }
   }
   const int median =
@@ -82,9 +95,10 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
     }
     cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, open_kernel_);
   }
-  // Excluded ellipses (the tracked face): skin blobs lying wholly inside the ellipse's box
-  // enlarged by owned_blob_scale are the face's own and go whole; a blob reaching out of it has
-  // a hand attached (raised beside the face), and only the ellipse is cut from it.
+  // Excluded ellipses (the tracked face): a skin blob is the face's own and goes whole when it
+  // lies wholly inside the ellipse's box enlarged by owned_blob_scale, or when it has pixels
+  // inside the ellipse and is no larger than the ellipse (the face beside a lagging estimate);
+  // a larger blob has a hand attached (raised beside the face), and only the ellipse is cut.
   if (!exclude_ellipses.empty()) {
     const int count =
         cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
@@ -96,12 +110,31 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
       const cv::Rect owned(static_cast<int>(centre.x - 0.5 * k * e.width),
                            static_cast<int>(centre.y - 0.5 * k * e.height),
                            static_cast<int>(k * e.width) + 1, static_cast<int>(k * e.height) + 1);
+      const cv::Rect local = (e - mask_rect_.tl());
+      const double a2 = 0.25 * e.width * e.width, b2 = 0.25 * e.height * e.height;
+      const auto inside_ellipse = [&](int r, int c) {
+        const double du = c + 0.5 - centre.x, dv = r + 0.5 - centre.y;
+        return du * du / a2 + dv * dv / b2 <= 1.0;
+      };
       for (int i = 1; i < count; ++i) {
         const cv::Rect blob(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
                             stats_.at<int>(i, cv::CC_STAT_WIDTH),
                             stats_.at<int>(i, cv::CC_STAT_HEIGHT));
-        const cv::Rect local = (e - mask_rect_.tl());
-        if ((blob & local).empty() || (blob & owned) != blob) continue;
+        const cv::Rect overlap = blob & local;
+        if (overlap.empty()) continue;
+        bool own = (blob & owned) == blob;
+        if (!own && blob.width <= e.width && blob.height <= e.height) {
+          for (int r = overlap.y; r < overlap.br().y && !own; ++r) {
+            const int* lp = labels_.ptr<int>(r);
+            for (int c = overlap.x; c < overlap.br().x; ++c) {
+              if (lp[c] == i && inside_ellipse(r, c)) {
+                own = true;
+                break;
+              }
+            }
+          }
+        }
+        if (!own) continue;
         for (int r = blob.y; r < blob.br().y; ++r) {
           const int* lp = labels_.ptr<int>(r);
           auto* mp = mask_.ptr<std::uint8_t>(r);
@@ -121,6 +154,16 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
   for (int i = 1; i < n; ++i) {
     const int area = stats_.at<int>(i, cv::CC_STAT_AREA);
     if (area < min_area) continue;
+    // A blob cut by the floor band whose skin goes on down to the probe row is the floor (seen
+    // between or beside the legs): a hanging hand ends above it.
+    const int left = stats_.at<int>(i, cv::CC_STAT_LEFT);
+    const int bottom = stats_.at<int>(i, cv::CC_STAT_TOP) + stats_.at<int>(i, cv::CC_STAT_HEIGHT);
+    if (bottom >= cut_row - k &&
+        std::any_of(probe_skin_.begin() + left,
+                    probe_skin_.begin() + left + stats_.at<int>(i, cv::CC_STAT_WIDTH),
+                    [](std::uint8_t m) { return m != 0; })) {
+      continue;
+    }
     if (blobs.size() == kMaxBlobs && area <= blobs.back().area_px) continue;
     HandBlob blob;
     blob.area_px = area;

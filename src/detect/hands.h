@@ -33,9 +33,10 @@ struct HandDetectorOptions {
   /// The face box enlarged by this factor is not searched (the face is not a hand; the
   /// cascade's box covers the inner face only, the head is ~1.7 times wider).
   double face_exclusion_scale = 1.8;
-  /// A skin blob under an excluded ellipse's centre (the tracked face) that fits in the ellipse's
-  /// box enlarged by this factor is the face's own and is dropped whole; a larger one is cut by
-  /// the ellipse only (a hand raised beside the face keeps its pixels).
+  /// A skin blob of an excluded ellipse (the tracked face) is the face's own and is dropped whole
+  /// when it fits in the ellipse's box enlarged by this factor, or when it has pixels inside the
+  /// ellipse and is no larger than the ellipse's box (the face beside a lagging face estimate); a
+  /// larger one is cut by the ellipse only (a hand raised beside the face keeps its pixels).
   double owned_blob_scale = 1.5;
   /// Median filter of the binary skin mask before the opening, pixels at 640x480 (odd; 0 = off):
   /// removes the speckle that sensor noise gives skin-coloured walls and floors.
@@ -47,6 +48,10 @@ struct HandDetectorOptions {
   Eigen::Vector3d floor_point = Eigen::Vector3d(0.0, 1.3, 0.0);
   Eigen::Vector3d floor_normal = Eigen::Vector3d(0.0, -1.0, 0.0);
   double floor_margin_m = 0.6;
+  /// A blob reaching down to that cut whose columns still have skin floor_probe_m lower is the
+  /// floor itself (seen between or beside the legs) and is dropped: a hanging hand ends above
+  /// (fingertips at 0.377 H, 0.57 m or more for H >= 1.5 m), metres; 0 = off.
+  double floor_probe_m = 0.15;
   /// A blob whose measured depth is further than this from the person's is not theirs, metres.
   double max_depth_offset_m = 1.2;
   /// Blob depths are searched up to this far behind the person, metres.
@@ -104,8 +109,9 @@ class HandDetector {
   cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
   cv::Mat open_kernel_, dilate_kernel_;  ///< structuring elements, rebuilt when their size changes
   cv::Rect mask_rect_;
-  std::vector<HandBlob> blobs_;  ///< capacity kMaxBlobs
-  std::vector<float> values_;    ///< a blob's depths, capacity the image's pixels
+  std::vector<HandBlob> blobs_;           ///< capacity kMaxBlobs
+  std::vector<float> values_;             ///< a blob's depths, capacity the image's pixels
+  std::vector<std::uint8_t> probe_skin_;  ///< skin at the floor probe row, per column
 };
 
 }  // namespace pointing::detect

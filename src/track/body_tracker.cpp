@@ -44,6 +44,10 @@ struct Part {
   Eigen::Vector3d good_estimate = Eigen::Vector3d::Zero();
   Eigen::Vector3d good_velocity = Eigen::Vector3d::Zero();
   int frames_since_good = 0;
+  // The last (re)detection, for the motion prior of a start in the frames after it.
+  bool has_detection = false;
+  Eigen::Vector3d detected_at = Eigen::Vector3d::Zero();
+  int frames_since_detection = 0;
 };
 
 /// The hand detector uses the person segmenter's floor plane.
@@ -130,6 +134,9 @@ struct BodyTracker::Impl {
   int frames_since_hand_detection = 0;
   int frames_since_mask = 0;
   std::optional<double> last_time_s;
+  // The face's velocity smoothed over redetection.heading_smoothing_s, m/s (zero after a full
+  // detection): tells a person walking across the view.
+  Eigen::Vector3d face_velocity_mps = Eigen::Vector3d::Zero();
   cv::Mat gray;
   // Per-frame storage, reserved once (no allocation per frame).
   std::vector<cv::Rect> exclude;        ///< hand detection's excluded windows
@@ -163,6 +170,7 @@ void BodyTracker::Reset() {
     p.failing = 0;
     p.has_previous = false;
     p.has_memory = false;
+    p.has_detection = false;
   }
   impl_->have_person = false;
   impl_->skin.reset();
@@ -178,6 +186,24 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> Shoulders(const Eigen::Vector3d& fac
   const Eigen::Vector3d centre = face + Eigen::Vector3d(0.0, o.drop_m, o.depth_offset_m);
   return {centre + Eigen::Vector3d(side * half_width_m, 0.0, 0.0),
           centre - Eigen::Vector3d(side * half_width_m, 0.0, 0.0)};
+}
+
+/// The person's left, a horizontal unit vector in the camera frame: facing the camera centre
+/// (the paper's side rule), or facing where they walk while the face moves across the view.
+Eigen::Vector3d PersonLeft(const Eigen::Vector3d& face, const Eigen::Vector3d& velocity_mps,
+                           const HandRedetectionOptions& o, bool faces_camera) {
+  Eigen::Vector3d ray(face.x(), 0.0, face.z());
+  ray = ray.norm() > 1e-6 ? ray.normalized() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d v(velocity_mps.x(), 0.0, velocity_mps.z());
+  const double radial = v.dot(ray);
+  const double lateral = (v - radial * ray).norm();
+  // Facing f (horizontal): left = up x f = (-f_z, 0, f_x) with up = -y.
+  if (v.norm() > o.walking_speed_mps && lateral > std::abs(radial)) {
+    const Eigen::Vector3d f = v.normalized();
+    return Eigen::Vector3d(-f.z(), 0.0, f.x());
+  }
+  const Eigen::Vector3d left(ray.z(), 0.0, -ray.x());
+  return faces_camera ? left : Eigen::Vector3d(-left);
 }
 
 /// Window of a part at p_camera, pixels.
@@ -293,9 +319,13 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   state.frame = input.frame;
   state.time_s = input.time_s;
   ++summary_.frames;
+  const double frame_dt_s = m.last_time_s && input.time_s > *m.last_time_s
+                                ? input.time_s - *m.last_time_s
+                                : 1.0 / options_.reference_fps;
   for (auto& p : m.parts) {
     p.detected_now = false;
     ++p.frames_since_good;
+    ++p.frames_since_detection;
   }
 
   const auto& lo = options_.likelihood;
@@ -305,8 +335,17 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     // face's (a walking person carries the hands along).
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
     if (index != kHead) {
-      if (part.has_memory && part.frames_since_good >= 1 && part.frames_since_good <= 3) {
-        velocity = (p - part.good_estimate) / part.frames_since_good;
+      // The later of its last good estimate and its last detection.
+      const bool detection_later =
+          part.has_detection && part.frames_since_detection < part.frames_since_good;
+      const Eigen::Vector3d& last = detection_later ? part.detected_at : part.good_estimate;
+      const int frames = detection_later ? part.frames_since_detection : part.frames_since_good;
+      const Eigen::Vector3d continued = (p - last) / std::max(1, frames);
+      // A jump faster than a hand moves is no continuation (the last start was on something
+      // else): the face's velocity instead.
+      if ((part.has_memory || part.has_detection) && frames >= 1 && frames <= 3 &&
+          continued.norm() <= options_.redetection.max_hand_speed_mps * frame_dt_s) {
+        velocity = continued;
       } else if (m.parts[kHead].tracked) {
         velocity = m.parts[kHead].filter.velocity();
       }
@@ -323,10 +362,17 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     part.previous_fill = Fill(part, w, m.skin->threshold());
     part.previous_histogram = m.skin->Histogram(input.left, w);
     part.has_previous = true;
-    part.has_memory = true;
-    part.good_estimate = p;
-    part.good_velocity.setZero();
-    part.frames_since_good = 0;
+    // A hand's continuity memory is of tracked frames that passed the check, not of its
+    // detection: a start on a blob that is no hand, lost at once, leaves it as it was.
+    part.has_detection = true;
+    part.detected_at = p;
+    part.frames_since_detection = 0;
+    if (index == kHead) {
+      part.has_memory = true;
+      part.good_estimate = p;
+      part.good_velocity.setZero();
+      part.frames_since_good = 0;
+    }
     // Hands of a full detection are reported at once; a hand re-detected while the face is
     // tracked waits for confirmation.
     part.frames_tracked = state.detection_ran ? options_.redetection.confirm_frames : 0;
@@ -371,13 +417,28 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         Shoulders(face, options_.shoulders, m.shoulder_half_width_m, faces_camera);
     const Eigen::Vector3d shoulder[3] = {face, left_shoulder, right_shoulder};
     // Gates: not a tracked hand, not behind the body, within an arm's reach of a shoulder.
-    std::erase_if(blobs, [&](const detect::HandBlob& b) {
+    const auto rejected = [&](const detect::HandBlob& b) -> const char* {
       for (int i : {kLeft, kRight}) {
-        if (m.parts[i].tracked && (b.p_camera - m.parts[i].estimate).norm() < 0.15) return true;
+        if (m.parts[i].tracked && (b.p_camera - m.parts[i].estimate).norm() < 0.2)
+          return "a tracked hand";
       }
-      if (b.depth_measured && b.p_camera.z() > face.z() + ro.max_behind_face_m) return true;
-      return (b.p_camera - left_shoulder).norm() > ro.max_reach_m &&
-             (b.p_camera - right_shoulder).norm() > ro.max_reach_m;
+      // The face's own skin (a hand started there merges with the face at once).
+      if ((b.p_camera - face).norm() < m.parts[kHead].repulsion_m) return "the face";
+      if (b.depth_measured && b.p_camera.z() > face.z() + ro.max_behind_face_m)
+        return "behind the face";
+      if ((b.p_camera - left_shoulder).norm() > ro.max_reach_m &&
+          (b.p_camera - right_shoulder).norm() > ro.max_reach_m) {
+        return "out of reach";
+      }
+      return nullptr;
+    };
+    std::erase_if(blobs, [&](const detect::HandBlob& b) {
+      const char* why = rejected(b);
+      spdlog::debug("frame {}: blob ({:.2f} {:.2f} {:.2f}) px ({:.0f} {:.0f}) area {} depth {}{}{}",
+                    input.frame, b.p_camera.x(), b.p_camera.y(), b.p_camera.z(), b.centre_px.x,
+                    b.centre_px.y, b.area_px, b.depth_measured ? "measured" : "assumed",
+                    why ? ": dropped, " : "", why ? why : "");
+      return why != nullptr;
     });
     if (blobs.empty()) return;
     const bool left_lost = !m.parts[kLeft].tracked, right_lost = !m.parts[kRight].tracked;
@@ -385,6 +446,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       const Part& p = m.parts[i];
       return p.has_memory && p.frames_since_good <= ro.memory_frames;
     };
+    // Position of a blob along the person's left (> 0: their left side), metres.
+    const Eigen::Vector3d person_left = PersonLeft(face, m.face_velocity_mps, ro, faces_camera);
+    const auto side = [&](const detect::HandBlob& b) { return person_left.dot(b.p_camera - face); };
     // Score of blob b for hand i: area x continuity; 0 outside the hand's own reach.
     const auto score = [&](int i, const detect::HandBlob& b) {
       if ((b.p_camera - shoulder[i]).norm() > ro.max_reach_m) return 0.0;
@@ -392,15 +456,20 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       if (remembers(i)) {
         const Part& p = m.parts[i];
         const int k = p.frames_since_good;
-        const Eigen::Vector3d expected = p.good_estimate + std::min(k, 2) * p.good_velocity;
+        // The filters' motion mixture: the hand went on moving or stopped where it was.
+        const Eigen::Vector3d moved = p.good_estimate + std::min(k, 2) * p.good_velocity;
+        const double d2 = std::min((b.p_camera - moved).squaredNorm(),
+                                   (b.p_camera - p.good_estimate).squaredNorm());
         const double sigma = ro.continuity_sigma_m + k * ro.continuity_growth_m;
-        s *= std::exp(-(b.p_camera - expected).squaredNorm() / (2.0 * sigma * sigma));
+        s *= std::exp(-d2 / (2.0 * sigma * sigma));
       } else {
         // No memory: the paper's side rule as a prior, so that a blob near the other hand's
         // memory goes to that hand.
-        const bool image_right = b.centre_px.x > face_px.x();
-        s *= (image_right == (faces_camera == (i == kLeft))) ? ro.own_side_prior
-                                                             : ro.other_side_prior;
+        // Near the face's vertical line (the floor seen between the legs, hands together in
+        // front) the side is a guess: such a blob is not taken without memory.
+        const double own = i == kLeft ? side(b) : -side(b);
+        s *= own >= ro.min_side_m ? ro.own_side_prior
+                                  : (own <= -ro.min_side_m ? ro.other_side_prior : 0.0);
       }
       return s;
     };
@@ -412,23 +481,24 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       part.filter.Initialize(b.p_camera, 0.0, 0.0);
       Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
       if (Likelihood(camera_, lo, part, b.p_camera) < options_.similarity.min_confidence) {
+        spdlog::debug("frame {}: hand {} rejects blob ({:.2f} {:.2f} {:.2f})", input.frame, i,
+                      b.p_camera.x(), b.p_camera.y(), b.p_camera.z());
         ++summary_.rejected_detections;
         return false;
       }
+      spdlog::debug("frame {}: hand {} starts on blob ({:.2f} {:.2f} {:.2f})", input.frame, i,
+                    b.p_camera.x(), b.p_camera.y(), b.p_camera.z());
       init_part(i, b.p_camera, b.depth_measured);
       return true;
     };
     if (left_lost && right_lost && !remembers(kLeft) && !remembers(kRight)) {
       // Paper: the two largest blobs, left or right relative to the face.
       if (blobs.size() >= 2) {
-        const bool first_right = blobs[0].centre_px.x > blobs[1].centre_px.x;
-        const auto& image_right = first_right ? blobs[0] : blobs[1];
-        const auto& image_left = first_right ? blobs[1] : blobs[0];
-        take(kLeft, faces_camera ? image_right : image_left);
-        take(kRight, faces_camera ? image_left : image_right);
-      } else {
-        const bool image_right = blobs[0].centre_px.x > face_px.x();
-        take(image_right == faces_camera ? kLeft : kRight, blobs[0]);
+        const bool first_left = side(blobs[0]) > side(blobs[1]);
+        take(kLeft, first_left ? blobs[0] : blobs[1]);
+        take(kRight, first_left ? blobs[1] : blobs[0]);
+      } else if (std::abs(side(blobs[0])) >= ro.min_side_m) {
+        take(side(blobs[0]) > 0.0 ? kLeft : kRight, blobs[0]);
       }
       return;
     }
@@ -567,10 +637,17 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
     const Eigen::Vector3d p_face =
         camera_.Backproject(fb.x + 0.5 * fb.width, fb.y + 0.5 * fb.height, face_z);
-    if (!m.parts[kHead].tracked) init_part(kHead, p_face, measured);
+    spdlog::debug(
+        "frame {}: face ({:.2f} {:.2f} {:.2f}) {}", input.frame, p_face.x(), p_face.y(), p_face.z(),
+        chosen_face->source == detect::FaceSource::kViolaJones ? "cascade" : "upper-most");
+    if (!m.parts[kHead].tracked) {
+      init_part(kHead, p_face, measured);
+      m.face_velocity_mps.setZero();
+    }
     m.have_person = true;
     m.person_box = chosen->box;
     chosen->mask.copyTo(m.person_mask);
+    m.frames_since_mask = 0;
     m.person_depth_m = chosen->depth_m;
     m.face_px_at_detection = camera_.Project(m.parts[kHead].estimate);
     // Shoulder breadth from the person mask at the shoulder row.
@@ -596,6 +673,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     detect_hands();
   };
 
+  ++m.frames_since_mask;
   if (!m.parts[kHead].tracked) {
     for (auto& p : m.parts) p.tracked = false;
     full_detection();
@@ -652,6 +730,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       part.has_previous = true;
       const bool failing = similarity < so.min_similarity || part.confidence < so.min_confidence;
       part.failing = failing ? part.failing + 1 : 0;
+      spdlog::debug(
+          "frame {}: part {} at ({:.2f} {:.2f} {:.2f}) confidence {:.2f} similarity {:.2f}",
+          input.frame, active[k], part.estimate.x(), part.estimate.y(), part.estimate.z(),
+          part.confidence, similarity);
       if (part.failing >= so.failure_frames) {
         part.tracked = false;
         part.has_previous = false;
@@ -669,6 +751,13 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         part.frames_since_good = 0;
       }
     }
+    // The face's smoothed velocity (the head's last displacement over the frame time).
+    if (m.parts[kHead].tracked) {
+      const double alpha =
+          1.0 - std::exp(-frame_dt_s / std::max(1e-3, options_.redetection.heading_smoothing_s));
+      m.face_velocity_mps +=
+          alpha * (m.parts[kHead].filter.velocity() / frame_dt_s - m.face_velocity_mps);
+    }
     // Merged trackers: a hand whose estimate lies inside the face's sphere follows the face
     // (repulsion cannot separate coinciding trackers); it is given up and re-detected.
     for (int i : {kLeft, kRight}) {
@@ -677,6 +766,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       const Part& face = m.parts[kHead];
       const bool merged = face.tracked && (hand.estimate - face.estimate).norm() < face.repulsion_m;
       if (merged) {
+        spdlog::debug("frame {}: hand {} merged with the face", input.frame, i);
         hand.tracked = false;
         hand.has_previous = false;
         ++summary_.failures;
@@ -685,14 +775,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     if (!m.parts[kHead].tracked) {
       full_detection();
     } else if (!m.parts[kLeft].tracked || !m.parts[kRight].tracked) {
-      // A hand lost for longer than its memory may be where the person's depth component of
-      // the last full detection was not (an arm stretched then, hanging now): the component is
+      // A lost hand may be where the person's depth component of the last full detection was
+      // not (an arm stretched then, hanging now): while a hand is lost the component is
       // segmented again, every mask_refresh_frames frames at most.
-      const auto& ro = options_.redetection;
-      const bool forgotten =
-          (!m.parts[kLeft].tracked && m.parts[kLeft].frames_since_good > ro.memory_frames) ||
-          (!m.parts[kRight].tracked && m.parts[kRight].frames_since_good > ro.memory_frames);
-      if (forgotten && ++m.frames_since_mask >= ro.mask_refresh_frames) {
+      if (m.frames_since_mask >= options_.redetection.mask_refresh_frames) {
         m.frames_since_mask = 0;
         refresh_person();
       }

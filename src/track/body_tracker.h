@@ -107,22 +107,28 @@ struct HandRedetectionOptions {
   /// A hand lost longer than this has no memory left: the paper's rule (largest blobs, left or
   /// right by their side of the face), frames.
   int memory_frames = 10;
+  /// A hand re-detected 1-3 frames after its last good or detected position starts with the
+  /// velocity between the two unless that is faster than this (a jump from a blob that was no
+  /// hand), then with the face's, m/s (a hand moves up to ~1.5-2 m/s in Move_To).
+  double max_hand_speed_mps = 2.5;
   /// A hand re-detected while the face is tracked is reported from its confirm_frames-th tracked
   /// frame on (0 = already in the frame of its detection): a blob that is no hand is usually
   /// lost in the next frame. Hands of a full detection are reported at once.
   int confirm_frames = 1;
   /// A hand without memory weighs a blob on its own side of the face (the paper's left/right
-  /// rule) by own_side_prior and one on the other side by other_side_prior.
+  /// rule) by own_side_prior and one on the other side by other_side_prior (0: a hand is not
+  /// guessed on the other side, it stays not observed); a blob less than min_side_m from the
+  /// face's vertical line along the person's left-right axis is not taken at all (m).
   double own_side_prior = 0.5;
-  double other_side_prior = 0.25;
+  double other_side_prior = 0.0;
+  double min_side_m = 0.08;
   /// A face lost less than person_memory_frames ago is re-detected only in person candidates
   /// within person_gate_m + frames x person_gate_growth_m of where it was (horizontal distance
   /// from the candidate's box and depth difference), metres; a person who walked out of the view
   /// is not replaced by the furniture behind.
   /// Restrict hand detection to the person's depth component (paper: skin pixels "in the human
-  /// region"), from the last full detection or refreshed: while a hand has been lost longer than
-  /// memory_frames the component is segmented again every mask_refresh_frames frames (coarse
-  /// depth and persons, ~4 ms).
+  /// region"), from the last full detection or refreshed: while a hand is lost the component is
+  /// segmented again when it is mask_refresh_frames frames old (coarse depth and persons, ~4 ms).
   bool use_person_mask = true;
   int mask_refresh_frames = 5;
   int person_memory_frames = 30;
@@ -132,6 +138,14 @@ struct HandRedetectionOptions {
   /// box must have at least this share of generically skin-coloured pixels (detect::
   /// GenericSkinShare), else the candidate has no face.
   double fallback_min_skin_share = 0.25;
+  /// Which side of the body a blob is on, for a hand without memory: along the person's
+  /// left-right axis. It is the paper's rule (image right of the face = the person's left, for a
+  /// person facing the camera) unless the face moves across the view faster than
+  /// walking_speed_mps (its velocity smoothed over heading_smoothing_s): a person walking across
+  /// faces where they walk and shows one side, so a hand's side is told by its depth, not by its
+  /// image column. m/s, s.
+  double walking_speed_mps = 0.3;
+  double heading_smoothing_s = 0.3;
 };
 
 struct BodyTrackerOptions {

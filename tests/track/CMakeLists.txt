@@ -5,15 +5,16 @@ pointing_add_test(track_test
 # about 450 frames.
 pointing_add_test(track_rendered_test
   SOURCES rendered_take_test.cpp
-  LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
+  LIBS pointing::track pointing::detect pointing::sim pointing::dataset spdlog::spdlog ${OpenCV_LIBS}
   LABELS slow TIMEOUT 900)
 # Crossing hands (fault take): no swap. Slow: renders and tracks 404 frames.
 pointing_add_test(track_crossing_test
   SOURCES rendered_crossing_test.cpp
-  LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
+  LIBS pointing::track pointing::detect pointing::sim pointing::dataset spdlog::spdlog ${OpenCV_LIBS}
   LABELS slow TIMEOUT 900)
-# A hand leaving the view (fault take): does not pass yet, label pending.
+# A hand leaving the view and coming back (fault take): recovered within 10 frames. Slow: renders
+# and tracks 601 frames.
 pointing_add_test(track_fault_test
   SOURCES rendered_fault_test.cpp
-  LIBS pointing::track pointing::detect pointing::sim pointing::dataset ${OpenCV_LIBS}
-  LABELS pending TIMEOUT 900)
+  LIBS pointing::track pointing::detect pointing::sim pointing::dataset spdlog::spdlog ${OpenCV_LIBS}
+  LABELS slow TIMEOUT 900)

@@ -1,6 +1,6 @@
 // Issue 5 acceptance on the simulator's fault takes rendered in memory at 640x480: recovery within
-// 10 frames after a hand leaves the view and comes back (--scenario leave_view). Label pending: it
-// does not pass yet (docs/tracking.md has the measured figures); run with `ctest -L pending`.
+// 10 frames after a hand leaves the view and comes back (--scenario leave_view). Label slow; run
+// with `ctest -L slow -R track_fault` (docs/tracking.md has the measured figures).
 // Crossing hands: rendered_crossing_test.cpp.
 #include <gtest/gtest.h>
 

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 #include <vector>
+
+#include <spdlog/spdlog.h>
 
 #include "sim/renderer.h"
 #include "sim/simulator.h"
@@ -39,6 +42,9 @@ inline TrackedTake Track(sim::Scenario scenario, int subjects, int subject, std:
   out.camera = {c.focal_px, c.cx_px, c.cy_px, c.baseline_m, c.width_px, c.height_px};
   sim::Renderer renderer(simulator.world(), c, sim::RenderOptions{}, seed + 17);
   renderer.SetSubject(out.take.script.subject);
+  // POINTING_TEST_VERBOSE=2: the tracker's debug log too (its decisions, on stderr).
+  const char* verbose = std::getenv("POINTING_TEST_VERBOSE");
+  if (verbose && std::string_view(verbose) == "2") spdlog::set_level(spdlog::level::debug);
   BodyTracker tracker(out.camera);
   sim::RenderedFrame frame;
   for (std::size_t k = 0; k < out.take.poses.size(); ++k) {
