@@ -235,6 +235,10 @@ int Run(int argc, char** argv) {
       report["skin_face_true_positive"] = ratio(face_found, face_total);
       report["skin_hands_true_positive"] = ratio(skin_found - face_found, skin_total - face_total);
       report["skin_false_positive"] = ratio(body_false, body_total);
+      // Pixel counts, so that rates can be pooled over takes.
+      report["skin_pixels"] = {{"face_found", face_found}, {"face_total", face_total},
+                               {"found", skin_found},      {"total", skin_total},
+                               {"body_false", body_false}, {"body_total", body_total}};
     }
     std::cout << report.dump() << "\n";
   }
