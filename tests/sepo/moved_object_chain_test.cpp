@@ -15,6 +15,7 @@
 #include "pipeline/cascade_provider.h"
 #include "pipeline/config.h"
 #include "pipeline/recognizer.h"
+#include "pipeline/tools/sepo_frame.h"
 #include "sepo/interface.h"
 #include "track/body_tracker.h"
 
@@ -62,13 +63,7 @@ TEST(SepoMovedObjectChain, OnboardChainConfirmsTracksAndLosesTheCarriedObject) {
         input.right = frame.right;
         const dataset::TrackRow row = track::ToTrackRow(tracker.Process(input));
         const pipeline::RecognizedFrame& recognized = recognizer.Process(row);
-        SepoFrame f;
-        f.frame = recognized.frame;
-        f.time_s = recognized.time_s;
-        f.body.parts = direction::BodyParts::FromTrackRow(row);
-        f.body.phase = recognized.estimate.phase;
-        f.body.pointing_hand = recognized.pointing_hand;
-        f.ray_camera = recognized.ray_camera;
+        SepoFrame f = pipeline::ToSepoFrame(recognized, row);
         f.images.left_bgr = frame.left;
         f.images.right_bgr = frame.right;
         const SepoOutput out = sepo.Step(f);

@@ -38,6 +38,7 @@
 #include "pipeline/recognizer.h"
 #include "pipeline/sinks.h"
 #include "pipeline/tools/camera_of.h"
+#include "pipeline/tools/sepo_frame.h"
 #include "pipeline/trace.h"
 #include "sepo/interface.h"
 #include "track/body_tracker.h"
@@ -323,13 +324,7 @@ int Run(int argc, char** argv) {
     for (const auto& event : recognized.events)
       sink->Write(pipeline::ToJson(event, recognizer.X_robot_camera()));
     if (sepo_ui) {
-      sepo::SepoFrame f;
-      f.frame = recognized.frame;
-      f.time_s = recognized.time_s;
-      f.body.parts = direction::BodyParts::FromTrackRow(row);
-      f.body.phase = recognized.estimate.phase;
-      f.body.pointing_hand = recognized.pointing_hand;
-      f.ray_camera = recognized.ray_camera;
+      sepo::SepoFrame f = pipeline::ToSepoFrame(recognized, row);
       if (left.type() == CV_8UC3) {  // CamShift needs colour; grey cameras select without it
         f.images.left_bgr = left;
         if (frame.rgbd()) {
