@@ -56,9 +56,8 @@ class LabelPhaseProvider final : public PhaseProvider {
 
 struct RecognizerOptions;
 
-/// The estimators' input for one frame: the row's parts, the provider's pointing hand (else the
-/// most extended one), mapped hands, arm length, and its shoulder estimate for an unobserved
-/// pointing shoulder.
+/// The estimators' input for one frame: direction::MakeDirectionInput (the rule pointing-eval
+/// uses too) on the provider's estimate.
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const PhaseEstimate& estimate,
                                              const direction::EstimatorOptions& options);

@@ -110,14 +110,18 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     f.pointing_hand = static_cast<dataset::Hand>(static_cast<int>(out.pointing_hand));
     f.log_likelihoods = out.log_likelihoods;
 
-    direction::DirectionInput input;
-    input.parts = direction::BodyParts::FromTrackRow(row);
-    input.pointing_hand = static_cast<dataset::Hand>(static_cast<int>(out.pointing_hand));
+    // The robot's rule (pipeline::MakeDirectionInput goes through the same function).
+    direction::CascadeCues cues;
+    cues.pointing_hand = f.pointing_hand;
+    cues.mapped_hand = out.mapped_hand_camera;
+    cues.mapped_hand_posterior = out.mapped_hand_posterior_camera;
+    if (out.body) {
+      cues.shoulder = out.body->shoulder_camera;
+      cues.head = out.body->head_camera;
+      if (out.body->arm_length_m > 0) cues.arm_length_m = out.body->arm_length_m;
+    }
+    direction::DirectionInput input = direction::MakeDirectionInput(row, cues, options.estimators);
     if (options.oracle_hand && label.hand != dataset::Hand::kNone) input.pointing_hand = label.hand;
-    input.mapped_hand = out.mapped_hand_camera;
-    input.mapped_hand_posterior = out.mapped_hand_posterior_camera;
-    if (out.body && out.body->arm_length_m > 0) input.arm_length_m = out.body->arm_length_m;
-    if (out.body && !out.carried) input.body_head = out.body->head_camera;
     for (int e = 0; e < kEstimatorCount; ++e) f.rays[e] = estimators[e]->Estimate(input);
 
     if (label.target_point && out.body) {
