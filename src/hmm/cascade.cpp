@@ -91,6 +91,16 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
       filter_.Reset();
       if (phase_filter_) phase_filter_->Reset();
       window_.Reset();
+      // Expired: the state was reset, so no decision or ray is held any longer (the hand may be
+      // down behind the body, or the person gone).
+      out.pointing_hand = Hand::kNone;
+      out.state = -1;
+      out.mapped_hand_camera.reset();
+      out.mapped_hand_posterior_camera.reset();
+      out.ray_camera.reset();
+      out.ray_posterior_camera.reset();
+      out.phase = Phase::kNonGesture;
+      out.log_likelihoods.reset();
     }
     return out;
   }

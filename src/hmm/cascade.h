@@ -2,8 +2,9 @@
 // ray) -> stage-2 spotting HMMs (phase), one tracked frame at a time.
 //
 // Per-frame outcomes are return values: a frame without a head or without the pointing hand is
-// "carried" (the previous state, ray and phase are repeated, flagged `carried`) and never enters
-// the filters, so NaN or missing parts cannot reach the state.
+// "carried" (the previous state, ray and phase are repeated, flagged `carried`, until
+// reset_after_s has passed) and never enters the filters, so NaN or missing parts cannot reach the
+// state.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,7 +26,8 @@ struct Ray {
 
 struct CascadeOptions {
   BodyOptions body;
-  /// After this long without the pointing hand, stage 1 and the window start afresh, seconds.
+  /// After this long without the pointing hand, stage 1 and the window start afresh and carried
+  /// frames hold nothing (non_gesture, no state, no mapped hand, no ray), seconds.
   double reset_after_s = 1.0;
   /// Run stage 1, stage 2 and the body estimator's state (height filter, pointing hand) on the
   /// model's clock (ticks at whole multiples of 1 / model_fps seconds, on the first frame at or
@@ -40,7 +42,8 @@ struct CascadeOptions {
 
 struct CascadeOutput {
   double time_s = 0.0;
-  /// True when this frame had no head or no pointing hand and repeats the previous outputs.
+  /// True when this frame had no head or no pointing hand and repeats the previous outputs (for
+  /// at most CascadeOptions::reset_after_s after the hand was last seen; then it holds nothing).
   bool carried = false;
   std::optional<BodyEstimate> body;  ///< the latest body estimate (nullopt before the first head)
   Hand pointing_hand = Hand::kNone;

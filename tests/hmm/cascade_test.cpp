@@ -126,6 +126,41 @@ TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
   EXPECT_TRUE(out.window.has_value() && out.window->allFinite());
 }
 
+TEST(Cascade, CarriedOutputsExpireAfterResetAfter) {
+  auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
+  CascadeOptions options;
+  options.reset_after_s = 1.0;
+  Cascade c(stage1, nullptr, options);
+  CascadeOutput out;
+  for (int i = 0; i < 10; ++i) out = c.Process(Person(0.1 * i, Eigen::Vector3d(-0.25, -0.2, 2.5)));
+  ASSERT_TRUE(out.ray_camera && out.mapped_hand_camera);
+  const Hand hand = out.pointing_hand;
+  // Both hands gone (down behind the body, or the person left): held for reset_after_s...
+  BodyFrame gone = Person(1.0, Eigen::Vector3d::Zero());
+  gone.left_hand_camera.reset();
+  gone.right_hand_camera.reset();
+  for (double t = 1.0; t <= 1.85; t += 0.1) {
+    gone.time_s = t;
+    out = c.Process(gone);
+    EXPECT_TRUE(out.carried);
+    EXPECT_TRUE(out.ray_camera && out.mapped_hand_camera) << "t " << t;
+    EXPECT_EQ(out.pointing_hand, hand);
+  }
+  // ...then nothing is held.
+  gone.time_s = 2.0;
+  out = c.Process(gone);
+  EXPECT_TRUE(out.carried);
+  EXPECT_FALSE(out.ray_camera || out.ray_posterior_camera || out.mapped_hand_camera ||
+               out.mapped_hand_posterior_camera || out.log_likelihoods);
+  EXPECT_EQ(out.phase, Phase::kNonGesture);
+  EXPECT_EQ(out.state, -1);
+  EXPECT_EQ(out.pointing_hand, Hand::kNone);
+  // The hand back: a fresh start.
+  out = c.Process(Person(2.1, Eigen::Vector3d(-0.25, -0.2, 2.5)));
+  EXPECT_FALSE(out.carried);
+  EXPECT_TRUE(out.ray_camera.has_value());
+}
+
 // A 10 frames/s camera's timestamps jitter (here +-20 ms): every frame is still a model tick.
 TEST(Cascade, TimestampJitterAtTheModelRateSkipsNoTick) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
