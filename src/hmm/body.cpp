@@ -44,6 +44,7 @@ BodyEstimator::BodyEstimator(const BodyOptions& options) : options_(options) {
 
 void BodyEstimator::Reset() {
   hand_ = options_.handedness == Hand::kLeft ? Hand::kLeft : Hand::kRight;
+  pointing_high_ = false;
   height_m_.reset();
   head_camera_.reset();
   last_time_s_ = 0.0;
@@ -130,6 +131,7 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
   const auto left_h = Finite(frame.left_hand_camera);
   const auto right_h = Finite(frame.right_hand_camera);
   Hand hand_choice = hand_;
+  bool pointing_high = pointing_high_;
   if (!advance) {
     // held: the hand chosen on the last advancing frame
   } else if (left_h && right_h) {
@@ -138,17 +140,24 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
     const double confirm = options_.confirming_raise_deg;
     const bool left_up = confirm > 0 && a_left > confirm,
                right_up = confirm > 0 && a_right > confirm;
+    const Hand up_hand = left_up ? Hand::kLeft : Hand::kRight;
     if (left_up && right_up) {
       // pointing high and confirming: hold the hand chosen before the raise
     } else if ((left_up || right_up) &&
                (left_up ? a_right : a_left) >= options_.confirming_pointing_min_deg) {
-      hand_choice = left_up ? Hand::kRight : Hand::kLeft;  // the raised one confirms
+      // The raised one confirms, unless it was already pointing high before the other rose.
+      if (!(pointing_high && up_hand == hand_choice))
+        hand_choice = left_up ? Hand::kRight : Hand::kLeft;
     } else {
       if (hand_choice == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
         hand_choice = Hand::kLeft;
       if (hand_choice == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
         hand_choice = Hand::kRight;
+      // A hand above confirming_raise_deg with the other one hanging points high.
+      if ((left_up || right_up) && up_hand == hand_choice) pointing_high = true;
     }
+    if (!((left_up || right_up) && (hand_choice == Hand::kLeft ? left_up : right_up)))
+      pointing_high = false;
   } else if (left_h && !right_h &&
              AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up) >=
                  options_.single_hand_switch_deg) {
@@ -158,7 +167,7 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
                  options_.single_hand_switch_deg) {
     hand_choice = Hand::kRight;
   }
-  if (advance) hand_ = hand_choice;
+  if (advance) hand_ = hand_choice, pointing_high_ = pointing_high;
   est.pointing_hand = hand_choice;
   est.left_shoulder_camera = shoulder_of(Hand::kLeft);
   est.right_shoulder_camera = shoulder_of(Hand::kRight);

@@ -68,7 +68,8 @@ struct BodyOptions {
   /// raised more than this from straight down confirms while the other one, raised at least
   /// confirming_pointing_min_deg, points; with both above it the chosen hand is held. Degrees;
   /// 0 = off (default: the more raised hand points). With it on, a hand above it with the other
-  /// one hanging is pointing high (the top of a wall poster), decided by the ordinary rule.
+  /// one hanging is pointing high (the top of a wall poster), decided by the ordinary rule, and
+  /// stays the pointing hand while the other one rises to confirm.
   double confirming_raise_deg = 0.0;
   /// The other hand counts as pointing under confirming_raise_deg from this angle on, degrees
   /// (a hanging arm is 5-15 deg from straight down; SEPO's floor pointing 30 deg and more).
@@ -119,6 +120,9 @@ class BodyEstimator {
  private:
   BodyOptions options_;
   Hand hand_;
+  /// The chosen hand went above confirming_raise_deg while the other hung: it points high, and
+  /// the other hand rising next is the confirmation (SEPO: point first, then confirm).
+  bool pointing_high_ = false;
   std::optional<double> height_m_;
   std::optional<Eigen::Vector3d> head_camera_;  ///< filtered head, camera frame, metres
   double last_time_s_ = 0.0;

@@ -100,6 +100,36 @@ TEST(BodyEstimator, UnderSepoTheConfirmingRaisedHandIsNotThePointingHand) {
   EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kLeft);
 }
 
+// SEPO's wall: the pointing hand goes up first (the top of a poster), then the other rises to
+// confirm; on its way up the confirming hand must not take over.
+TEST(BodyEstimator, UnderSepoAHandPointingHighStaysPointingWhileTheOtherRises) {
+  BodyOptions o;
+  o.confirming_raise_deg = kSepoConfirmingRaiseDeg;
+  BodyEstimator sepo(o);
+  BodyFrame f = Person(0.0, Eigen::Vector3d(-0.2, 0.45, 3.05));  // both hanging
+  f.left_hand_camera = Eigen::Vector3d(0.2, 0.45, 3.05);
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  f.left_hand_camera = Eigen::Vector3d(0.2, 0.45, 3.05);
+  f.right_hand_camera = Eigen::Vector3d(-0.35, -0.75, 2.7);  // right pointing high (> 110 deg)
+  f.time_s = 0.1;
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  // The left hand on its way up: forward at shoulder height (~90 deg), below the raise angle.
+  f.left_hand_camera = Eigen::Vector3d(0.3, -0.1, 2.45);
+  f.time_s = 0.2;
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  // Both high (confirming), then the left comes down again: the right still points.
+  f.left_hand_camera = Eigen::Vector3d(0.3, -0.75, 3.0);
+  f.time_s = 0.3;
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  f.left_hand_camera = Eigen::Vector3d(0.3, -0.1, 2.45);
+  f.time_s = 0.4;
+  EXPECT_EQ(sepo.Update(f)->pointing_hand, Hand::kRight);
+  // Without the history (a fresh estimator, the right hand already high when the left is seen
+  // rising), the ordinary SEPO rule applies: the raised hand confirms.
+  BodyEstimator fresh(o);
+  EXPECT_EQ(fresh.Update(f)->pointing_hand, Hand::kLeft);
+}
+
 TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
   Cascade c(stage1, nullptr);
