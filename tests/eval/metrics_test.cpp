@@ -83,7 +83,7 @@ TEST(Metrics, NoSamplesAreNullNeverZero) {
       EXPECT_FALSE(value) << scale << " " << name;
     }
   }
-  const Metrics empty = ComputeMetrics({});
+  const Metrics empty = ComputeMetrics(std::span<const TakeRecord>());
   EXPECT_EQ(empty.frames, 0);
   EXPECT_FALSE(empty.prr);
 }
@@ -275,7 +275,7 @@ TEST(Metrics, TargetSelectionRateAndEndToEnd) {
 TEST(Metrics, RejectsABadDefaultEstimator) {
   MetricsOptions options;
   options.default_estimator = kEstimatorCount;
-  EXPECT_THROW(ComputeMetrics({}, options), std::invalid_argument);
+  EXPECT_THROW(ComputeMetrics(std::span<const TakeRecord>(), options), std::invalid_argument);
 }
 
 TEST(PerDirection, BinsByTheTrueAzimuth) {

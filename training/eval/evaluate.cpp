@@ -239,9 +239,9 @@ FoldResult TestSubject(const dataset::Dataset& dataset, const std::string& subje
 }
 
 void Finish(EvalSummary* summary, const EvalOptions& options) {
-  std::vector<TakeRecord> all;
+  std::vector<const TakeRecord*> all;
   for (const auto& fold : summary->folds) {
-    all.insert(all.end(), fold.takes.begin(), fold.takes.end());
+    for (const auto& take : fold.takes) all.push_back(&take);
   }
   MetricsOptions mo;
   mo.default_estimator = EstimatorIndex(options.default_estimator);

@@ -78,7 +78,21 @@ std::optional<double> RayErrorEq10Deg(const direction::Ray& ray,
   return std::abs(WrapDeg(est.x() - truth.x())) + std::abs(est.y() - truth.y());
 }
 
+namespace {
+std::vector<const TakeRecord*> Pointers(std::span<const TakeRecord> takes) {
+  std::vector<const TakeRecord*> out;
+  out.reserve(takes.size());
+  for (const TakeRecord& t : takes) out.push_back(&t);
+  return out;
+}
+}  // namespace
+
 Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& options) {
+  const auto pointers = Pointers(takes);
+  return ComputeMetrics(std::span<const TakeRecord* const>(pointers), options);
+}
+
+Metrics ComputeMetrics(std::span<const TakeRecord* const> takes, const MetricsOptions& options) {
   POINTING_CHECK(options.default_estimator >= 0 && options.default_estimator < kEstimatorCount,
                  "MetricsOptions.default_estimator must index kEstimators");
   Metrics m;
@@ -90,8 +104,8 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
   Mean cursor, guidance;
   std::vector<double> delays;
 
-  for (const TakeRecord& take : takes) {
-    const auto& frames = take.frames;
+  for (const TakeRecord* take : takes) {
+    const auto& frames = take->frames;
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const FrameRecord& f = frames[i];
       const int truth = static_cast<int>(f.label.phase);
@@ -187,6 +201,11 @@ Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& 
 }
 
 std::vector<DirectionBin> PerDirection(std::span<const TakeRecord> takes, double bin_deg) {
+  const auto pointers = Pointers(takes);
+  return PerDirection(std::span<const TakeRecord* const>(pointers), bin_deg);
+}
+
+std::vector<DirectionBin> PerDirection(std::span<const TakeRecord* const> takes, double bin_deg) {
   POINTING_CHECK(bin_deg > 0 && bin_deg <= 180, "PerDirection: bin_deg must be in (0, 180]");
   const int bins = static_cast<int>(std::floor(180.0 / bin_deg + 1e-9)) + 1;
   // [scale][estimator][axis][bin]
@@ -194,8 +213,8 @@ std::vector<DirectionBin> PerDirection(std::span<const TakeRecord> takes, double
   auto at = [&](int s, int e, int axis, int b) {
     return ((s * kEstimatorCount + e) * 2 + axis) * bins + b;
   };
-  for (const TakeRecord& take : takes) {
-    for (const FrameRecord& f : take.frames) {
+  for (const TakeRecord* take : takes) {
+    for (const FrameRecord& f : take->frames) {
       if (f.label.phase != Phase::kPointTo || !f.label.target_point || f.carried) continue;
       const int s = ScaleIndex(f.label.scale);
       if (s < 0 || !f.true_azimuth_arm_deg || !f.true_elevation_arm_deg) continue;

@@ -131,6 +131,9 @@ struct Metrics {
 
 /// @throws std::invalid_argument if options.default_estimator is out of range.
 Metrics ComputeMetrics(std::span<const TakeRecord> takes, const MetricsOptions& options = {});
+/// The same over records kept elsewhere (several folds, one session), without copying them.
+Metrics ComputeMetrics(std::span<const TakeRecord* const> takes,
+                       const MetricsOptions& options = {});
 
 /// One row of the per-direction table (paper Fig. 15).
 struct DirectionBin {
@@ -147,5 +150,7 @@ struct DirectionBin {
 /// arm frame (`bin_deg` wide bins centred on multiples of bin_deg, 0..180). Empty bins are left
 /// out.
 std::vector<DirectionBin> PerDirection(std::span<const TakeRecord> takes, double bin_deg = 10.0);
+std::vector<DirectionBin> PerDirection(std::span<const TakeRecord* const> takes,
+                                       double bin_deg = 10.0);
 
 }  // namespace pointing::eval

@@ -238,9 +238,9 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
   }
   // The marker sessions (stage-1 training, 5 cm markers 10-20 deg apart) and the cascade sessions
   // (room objects, the paper's TSR setting) behave very differently; show them apart.
-  std::map<std::string, std::vector<TakeRecord>> by_session;
+  std::map<std::string, std::vector<const TakeRecord*>> by_session;
   for (const auto& f : s.folds) {
-    for (const auto& t : f.takes) by_session[t.session].push_back(t);
+    for (const auto& t : f.takes) by_session[t.session].push_back(&t);
   }
   MetricsOptions mo;
   mo.default_estimator = EstimatorIndex(options.default_estimator);
