@@ -152,6 +152,8 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
                  "LikelihoodOptions::grid must be in 2..16");
   POINTING_CHECK(options.likelihood.depth_sigma_m > 0.0,
                  "LikelihoodOptions::depth_sigma_m must be > 0");
+  POINTING_CHECK(options.likelihood.disparity_sigma_px >= 0.0,
+                 "LikelihoodOptions::disparity_sigma_px must be >= 0");
   POINTING_CHECK(options.similarity.failure_frames >= 1,
                  "SimilarityOptions::failure_frames must be >= 1");
   POINTING_CHECK(options.hand_redetect_interval >= 1, "hand_redetect_interval must be >= 1");
@@ -261,13 +263,21 @@ void Observe(const detect::StereoCamera& camera, const LikelihoodOptions& o,
 }
 
 /// Likelihood of a part at p_camera: mean over a grid in its window of skin score x depth
-/// consistency (paper: skin colour observation, depth difference in the observation).
+/// consistency (paper: skin colour observation, depth difference in the observation). With
+/// `stereo_noise` the depth sigma is at least the stereo noise at p_camera's depth (the
+/// confidence tests), else depth_sigma_m (the particle weights, which must tell depths apart).
 double Likelihood(const detect::StereoCamera& camera, const LikelihoodOptions& o, const Part& part,
-                  const Eigen::Vector3d& p) {
+                  const Eigen::Vector3d& p, bool stereo_noise = false) {
   if (part.roi.empty() || p.z() < 0.2) return 0.0;
   const Eigen::Vector2d uv = camera.Project(p);
   const double h = camera.Pixels(part.radius_m, p.z());
-  const double inv_two_sigma2 = 1.0 / (2.0 * o.depth_sigma_m * o.depth_sigma_m);
+  // Stereo depth noise grows with z^2: sigma_z = z^2 sigma_d / (f b).
+  const double stereo_sigma_m =
+      stereo_noise && camera.baseline_m > 0.0
+          ? p.z() * p.z() * o.disparity_sigma_px / (camera.focal_px * camera.baseline_m)
+          : 0.0;
+  const double sigma_m = std::max(o.depth_sigma_m, stereo_sigma_m);
+  const double inv_two_sigma2 = 1.0 / (2.0 * sigma_m * sigma_m);
   const int g = o.grid;
   double sum = 0.0;
   for (int i = 0; i < g; ++i) {
@@ -357,7 +367,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     part.failing = 0;
     part.detected_now = true;
     Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
-    part.confidence = Likelihood(camera_, lo, part, p);
+    part.confidence = Likelihood(camera_, lo, part, p, true);
     const cv::Rect w = WindowOf(camera_, p, part.radius_m);
     part.previous_fill = Fill(part, w, m.skin->threshold());
     part.previous_histogram = m.skin->Histogram(input.left, w);
@@ -480,7 +490,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       part.predicted = b.p_camera;
       part.filter.Initialize(b.p_camera, 0.0, 0.0);
       Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
-      if (Likelihood(camera_, lo, part, b.p_camera) < options_.similarity.min_confidence) {
+      if (Likelihood(camera_, lo, part, b.p_camera, true) < options_.similarity.min_confidence) {
         spdlog::debug("frame {}: hand {} rejects blob ({:.2f} {:.2f} {:.2f})", input.frame, i,
                       b.p_camera.x(), b.p_camera.y(), b.p_camera.z());
         ++summary_.rejected_detections;
@@ -715,7 +725,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     for (int k = 0; k < n_active; ++k) {
       Part& part = m.parts[active[k]];
       part.estimate = part.filter.Estimate();
-      part.confidence = Likelihood(camera_, lo, part, part.estimate);
+      part.confidence = Likelihood(camera_, lo, part, part.estimate, true);
       const cv::Rect w = WindowOf(camera_, part.estimate, part.radius_m);
       const double fill = Fill(part, w, m.skin->threshold());
       const detect::ChromaHistogram histogram = m.skin->Histogram(input.left, w);

@@ -38,8 +38,15 @@ struct LikelihoodOptions {
   /// Window half-sizes: the part's radius at the particle's depth, metres.
   double face_radius_m = 0.07;
   double hand_radius_m = 0.045;
-  /// Depth consistency: Gaussian of (measured - particle depth), sigma in metres.
+  /// Depth consistency: Gaussian of (measured - particle depth), sigma depth_sigma_m (metres)
+  /// in the particle weights. The confidence tests (min_confidence: a tracked part's estimate, a
+  /// re-detected blob's centre) use the larger of it and the stereo noise at the part's depth,
+  /// z^2 disparity_sigma_px / (f b) (pixels; 0 = depth_sigma_m alone). 0.27 px is the median
+  /// robust spread (1.4826 MAD) of StereoBM's per-pixel disparities inside the hand blobs of
+  /// rendered 320x240 takes; it exceeds 5 cm beyond 2.6 m at 320x240 (f b = 36 px m), beyond
+  /// 3.7 m at 640x480.
   double depth_sigma_m = 0.05;
+  double disparity_sigma_px = 0.27;
   /// Factor of a skin sample whose depth is unknown (textureless skin, NaN, 0).
   double missing_depth_factor = 0.2;
   /// Depths measured around the particles: from the nearest particle minus near to the farthest

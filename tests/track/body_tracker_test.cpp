@@ -196,6 +196,12 @@ TEST_F(BodyTrackerTest, WrongImageSizeIsAContractError) {
   EXPECT_THROW(tracker.Process(in), std::invalid_argument);
 }
 
+TEST(BodyTracker, NegativeDisparitySigmaIsAnInvalidOption) {
+  BodyTrackerOptions options;
+  options.likelihood.disparity_sigma_px = -0.1;
+  EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
+}
+
 TEST(ToTrackRow, NotObservedPartsAreEmpty) {
   BodyState state;
   state.frame = 7;
