@@ -33,22 +33,33 @@ bool SepoOptions::IsValid(std::string* why) const {
   return true;
 }
 
-nlohmann::json ToJson(const SepoEvent& e) {
+nlohmann::json ToJson(const SepoEvent& e, const std::optional<Eigen::Isometry3d>& X_robot_camera) {
   auto vec = [](const Eigen::Vector3d& v) {
     return nlohmann::json::array({std::round(v.x() * 1e4) / 1e4, std::round(v.y() * 1e4) / 1e4,
                                   std::round(v.z() * 1e4) / 1e4});
+  };
+  // Points and rays as in docs/events.md: {"camera": ..., "robot": ...} (robot with a pose).
+  auto point = [&](const Eigen::Vector3d& p_camera) {
+    nlohmann::json j = {{"camera", vec(p_camera)}};
+    if (X_robot_camera) j["robot"] = vec(*X_robot_camera * p_camera);
+    return j;
+  };
+  auto ray = [&](const direction::Ray& r) {
+    nlohmann::json j = {{"camera", {{"origin", vec(r.origin)}, {"direction", vec(r.direction)}}}};
+    if (X_robot_camera) {
+      const direction::Ray rr = direction::Transform(*X_robot_camera, r);
+      j["robot"] = {{"origin", vec(rr.origin)}, {"direction", vec(rr.direction)}};
+    }
+    return j;
   };
   nlohmann::json j;
   j["type"] = std::string(ToString(e.type));
   j["frame"] = e.frame;
   j["time_s"] = e.time_s;
   j["selection"] = e.selection;
-  const char* key = e.type == SepoEventType::kSelectionConfirmed ? "hit_camera" : "object_camera";
-  j[key] = e.p_camera ? vec(*e.p_camera) : nlohmann::json(nullptr);
-  if (e.type == SepoEventType::kSelectionConfirmed && e.ray_camera) {
-    j["ray_camera"] = {{"origin", vec(e.ray_camera->origin)},
-                       {"direction", vec(e.ray_camera->direction)}};
-  }
+  const char* key = e.type == SepoEventType::kSelectionConfirmed ? "hit" : "object";
+  j[key] = e.p_camera ? point(*e.p_camera) : nlohmann::json(nullptr);
+  if (e.type == SepoEventType::kSelectionConfirmed && e.ray_camera) j["ray"] = ray(*e.ray_camera);
   if (e.type == SepoEventType::kTrackingLost) j["reason"] = std::string(ToString(e.status));
   return j;
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -50,8 +51,10 @@ struct SepoEvent {
   TrackStatus status = TrackStatus::kTracking;  ///< tracking_lost: why
 };
 
-/// One JSON object per event (the lines docs/sepo.md proposes for docs/events.md).
-nlohmann::json ToJson(const SepoEvent& event);
+/// One JSON object per event (docs/events.md): points and rays in the camera frame and, with
+/// X_robot_camera, also in the robot frame.
+nlohmann::json ToJson(const SepoEvent& event,
+                      const std::optional<Eigen::Isometry3d>& X_robot_camera = std::nullopt);
 
 /// What the interface sees of one frame.
 struct SepoFrame {

@@ -69,7 +69,7 @@ TEST(SepoInterface, HitPointWithoutDepthEndsInTrackingLost) {
   EXPECT_EQ(events[1].status, TrackStatus::kNoDepth);
   EXPECT_EQ(sepo.state(), SelectionState::kTargetSelection);
   EXPECT_EQ(ToJson(events[1])["reason"], "no_depth");
-  EXPECT_TRUE(ToJson(events[0])["hit_camera"].is_null());
+  EXPECT_TRUE(ToJson(events[0])["hit"].is_null());
 }
 
 TEST(SepoInterface, UniformColourMatchingTheBackgroundEndsInTrackingLost) {
@@ -82,6 +82,24 @@ TEST(SepoInterface, UniformColourMatchingTheBackgroundEndsInTrackingLost) {
   EXPECT_EQ(events[1].type, SepoEventType::kTrackingLost);  // ... but has nothing to track
   EXPECT_EQ(events[1].status, TrackStatus::kNoContrast);
   EXPECT_EQ(sepo.state(), SelectionState::kTargetSelection);
+
+  // The JSON follows docs/events.md: camera frame always, robot frame with a pose.
+  const nlohmann::json plain = ToJson(events[0]);
+  EXPECT_FALSE(plain["hit"].contains("robot"));
+  ASSERT_TRUE(plain["ray"].contains("camera"));
+  Eigen::Isometry3d X_robot_camera = Eigen::Isometry3d::Identity();
+  X_robot_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // REP-103 from OpenCV axes
+  X_robot_camera.translation() = Eigen::Vector3d(0.1, 0.0, 1.3);
+  const nlohmann::json posed = ToJson(events[0], X_robot_camera);
+  const Eigen::Vector3d hit_robot = X_robot_camera * *events[0].p_camera;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(posed["hit"]["camera"][k].get<double>(), (*events[0].p_camera)[k], 1e-4);
+    EXPECT_NEAR(posed["hit"]["robot"][k].get<double>(), hit_robot[k], 1e-4);
+  }
+  const Eigen::Vector3d d_robot = X_robot_camera.linear() * events[0].ray_camera->direction;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(posed["ray"]["robot"]["direction"][k].get<double>(), d_robot[k], 1e-4);
+  EXPECT_EQ(ToJson(events[1], X_robot_camera)["reason"], "no_contrast");
 }
 
 }  // namespace

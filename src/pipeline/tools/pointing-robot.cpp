@@ -334,7 +334,8 @@ int Run(int argc, char** argv) {
           f.images.right_bgr = right;
         }
       }
-      for (const auto& e : sepo_ui->Step(f).events) sink->Write(sepo::ToJson(e));
+      for (const auto& e : sepo_ui->Step(f).events)
+        sink->Write(sepo::ToJson(e, recognizer.X_robot_camera()));
     }
     if (trace) trace->Write(recognized);
     const double ms =
