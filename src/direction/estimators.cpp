@@ -50,25 +50,6 @@ Hand ChoosePointingHand(const BodyParts& parts, const EstimatorOptions& options)
   return chosen;
 }
 
-DirectionInput MakeDirectionInput(const dataset::TrackRow& row, const CascadeCues& cues,
-                                  const EstimatorOptions& options) {
-  DirectionInput in;
-  in.parts = BodyParts::FromTrackRow(row);
-  in.pointing_hand = cues.pointing_hand != Hand::kNone ? cues.pointing_hand
-                                                       : ChoosePointingHand(in.parts, options);
-  in.mapped_hand = cues.mapped_hand;
-  in.mapped_hand_posterior = cues.mapped_hand_posterior;
-  in.arm_length_m = cues.arm_length_m;
-  in.body_head = cues.head;
-  if (cues.shoulder) {
-    if (in.pointing_hand == Hand::kLeft && !in.parts.left_shoulder)
-      in.parts.left_shoulder = cues.shoulder;
-    if (in.pointing_hand == Hand::kRight && !in.parts.right_shoulder)
-      in.parts.right_shoulder = cues.shoulder;
-  }
-  return in;
-}
-
 std::optional<Eigen::Vector3d> ProjectOntoHemisphere(const Eigen::Vector3d& shoulder,
                                                      const Eigen::Vector3d& hand, double radius_m) {
   const Eigen::Vector3d d = hand - shoulder;

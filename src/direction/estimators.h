@@ -59,25 +59,6 @@ struct DirectionInput {
   std::optional<Eigen::Vector3d> body_head;
 };
 
-/// What the cascade (src/hmm) says about one frame, as the estimators use it; hmm::CascadeOutput
-/// and pipeline::PhaseEstimate both map onto it. Camera frame, metres.
-struct CascadeCues {
-  dataset::Hand pointing_hand = dataset::Hand::kNone;    ///< kNone: the most extended hand
-  std::optional<Eigen::Vector3d> mapped_hand;            ///< stage-1 mu(q_t) (eq. 3)
-  std::optional<Eigen::Vector3d> mapped_hand_posterior;  ///< stage-1 posterior-weighted hand
-  std::optional<Eigen::Vector3d> shoulder;               ///< the body estimate's pointing shoulder
-  std::optional<Eigen::Vector3d> head;                   ///< the body estimate's filtered head
-  std::optional<double> arm_length_m;                    ///< the body estimate's arm length
-};
-
-/// The one rule that joins a frame's tracked parts and the cascade's cues into the estimators'
-/// input, shared by the onboard recognizer and the evaluation so that both score the same rays:
-/// the cascade's pointing hand, else the most extended one; its mapped hands, arm length and
-/// filtered head as given (also on frames where it carries the last ray while the hand is not
-/// seen); its shoulder for the pointing side when the row has none there.
-DirectionInput MakeDirectionInput(const dataset::TrackRow& row, const CascadeCues& cues,
-                                  const EstimatorOptions& options = {});
-
 /// The hand that is most extended (farthest from its shoulder, else from the head); kNone when
 /// no hand is observed.
 dataset::Hand ChoosePointingHand(const BodyParts& parts, const EstimatorOptions& options = {});

@@ -79,9 +79,7 @@ hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row) {
   return frame;
 }
 
-PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
-  const hmm::CascadeOutput out = cascade_->Process(ToBodyFrame(row));
-
+PhaseEstimate ToPhaseEstimate(const hmm::CascadeOutput& out) {
   PhaseEstimate e;
   e.phase = ToDataset(out.phase);
   e.pointing_hand = ToDataset(out.pointing_hand);
@@ -98,6 +96,10 @@ PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
                                               (*out.log_likelihoods)[2]};
   }
   return e;
+}
+
+PhaseEstimate CascadePhaseProvider::Step(const dataset::TrackRow& row) {
+  return ToPhaseEstimate(cascade_->Process(ToBodyFrame(row)));
 }
 
 }  // namespace pointing::pipeline

@@ -26,6 +26,11 @@ hmm::CascadeOptions CascadeOptionsFor(const dataset::Scene& scene, hmm::CascadeO
 /// counts as missing.
 hmm::BodyFrame ToBodyFrame(const dataset::TrackRow& row);
 
+/// The cascade's output of one frame as the recognizer takes it (phase, pointing hand, mapped
+/// hands, and the body estimate's pointing shoulder, filtered head and arm length); the
+/// evaluation uses it too, so that both score the same rays.
+PhaseEstimate ToPhaseEstimate(const hmm::CascadeOutput& out);
+
 class CascadePhaseProvider final : public PhaseProvider {
  public:
   /// Loads `models_dir`/hemisphere.yml and spotting.yml (hmm/model_io.h); `options` as given

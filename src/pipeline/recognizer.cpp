@@ -65,14 +65,22 @@ Recognizer::Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> prov
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const PhaseEstimate& estimate,
                                              const direction::EstimatorOptions& options) {
-  direction::CascadeCues cues;
-  cues.pointing_hand = estimate.pointing_hand;
-  cues.mapped_hand = estimate.mapped_hand_camera;
-  cues.mapped_hand_posterior = estimate.mapped_hand_posterior_camera;
-  cues.shoulder = estimate.shoulder_camera;
-  cues.head = estimate.head_camera;
-  cues.arm_length_m = estimate.arm_length_m;
-  return direction::MakeDirectionInput(row, cues, options);
+  direction::DirectionInput in;
+  in.parts = direction::BodyParts::FromTrackRow(row);
+  in.pointing_hand = estimate.pointing_hand != dataset::Hand::kNone
+                         ? estimate.pointing_hand
+                         : direction::ChoosePointingHand(in.parts, options);
+  in.mapped_hand = estimate.mapped_hand_camera;
+  in.mapped_hand_posterior = estimate.mapped_hand_posterior_camera;
+  in.arm_length_m = estimate.arm_length_m;
+  in.body_head = estimate.head_camera;
+  if (estimate.shoulder_camera) {
+    if (in.pointing_hand == dataset::Hand::kLeft && !in.parts.left_shoulder)
+      in.parts.left_shoulder = estimate.shoulder_camera;
+    if (in.pointing_hand == dataset::Hand::kRight && !in.parts.right_shoulder)
+      in.parts.right_shoulder = estimate.shoulder_camera;
+  }
+  return in;
 }
 
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row) {

@@ -56,8 +56,11 @@ class LabelPhaseProvider final : public PhaseProvider {
 
 struct RecognizerOptions;
 
-/// The estimators' input for one frame: direction::MakeDirectionInput (the rule pointing-eval
-/// uses too) on the provider's estimate.
+/// The estimators' input for one frame, the one rule of the recognizer and of pointing-eval (which
+/// gets its estimate from ToPhaseEstimate): the row's parts; the provider's pointing hand, else
+/// the most extended one; its mapped hands, arm length and filtered head as given (also on frames
+/// where the cascade carries the last ray while the hand is not seen); its shoulder for the
+/// pointing side when the row has none there.
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const PhaseEstimate& estimate,
                                              const direction::EstimatorOptions& options);

@@ -180,44 +180,6 @@ TEST(Projection, ExtendedArmEqualsHeadHand) {
   EXPECT_GT((MakeEstimator("head_hand")->Estimate(in)->direction - proj2->direction).norm(), 1e-3);
 }
 
-TEST(MakeDirectionInput, TakesTheCascadesCuesAndFillsOnlyTheMissingPointingShoulder) {
-  dataset::TrackRow row;
-  row.head = Eigen::Vector3d(0.1, -0.3, 2.8);
-  row.right_hand = Eigen::Vector3d(-0.5, -0.2, 2.4);  // raised and stretched
-  row.left_hand = Eigen::Vector3d(0.3, 0.5, 2.9);     // hanging
-  CascadeCues cues;
-  cues.mapped_hand = Eigen::Vector3d(-0.4, -0.2, 2.3);
-  cues.mapped_hand_posterior = Eigen::Vector3d(-0.41, -0.21, 2.3);
-  cues.shoulder = Eigen::Vector3d(-0.07, -0.08, 2.85);
-  cues.head = Eigen::Vector3d(0.11, -0.31, 2.82);
-  cues.arm_length_m = 0.66;
-
-  // No hand from the cascade: the most extended one, and the cascade's shoulder on its side.
-  DirectionInput in = MakeDirectionInput(row, cues);
-  EXPECT_EQ(in.pointing_hand, Hand::kRight);
-  ASSERT_TRUE(in.parts.right_shoulder);
-  EXPECT_TRUE(in.parts.right_shoulder->isApprox(*cues.shoulder));
-  EXPECT_FALSE(in.parts.left_shoulder);
-  EXPECT_TRUE(in.mapped_hand->isApprox(*cues.mapped_hand));
-  EXPECT_TRUE(in.mapped_hand_posterior->isApprox(*cues.mapped_hand_posterior));
-  ASSERT_TRUE(in.body_head);
-  EXPECT_TRUE(in.body_head->isApprox(*cues.head));
-  EXPECT_TRUE(in.parts.head->isApprox(*row.head));  // the baselines keep the tracked head
-  EXPECT_DOUBLE_EQ(*in.arm_length_m, 0.66);
-
-  // The cascade's hand wins over extension; its shoulder goes to that side only.
-  cues.pointing_hand = Hand::kLeft;
-  in = MakeDirectionInput(row, cues);
-  EXPECT_EQ(in.pointing_hand, Hand::kLeft);
-  EXPECT_TRUE(in.parts.left_shoulder->isApprox(*cues.shoulder));
-  EXPECT_FALSE(in.parts.right_shoulder);
-
-  // A tracked shoulder is never replaced.
-  row.left_shoulder = Eigen::Vector3d(0.28, -0.1, 2.9);
-  in = MakeDirectionInput(row, cues);
-  EXPECT_TRUE(in.parts.left_shoulder->isApprox(*row.left_shoulder));
-}
-
 TEST(ChoosePointingHand, MostExtendedHandWins) {
   BodyParts parts;
   parts.head = Eigen::Vector3d(0, -0.4, 2.5);

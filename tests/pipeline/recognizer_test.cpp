@@ -23,6 +23,45 @@ std::vector<Event> RunTake(const SyntheticTake& take, const RecognizerOptions& o
   return events;
 }
 
+TEST(MakeDirectionInput, TakesTheCascadesEstimateAndFillsOnlyTheMissingPointingShoulder) {
+  dataset::TrackRow row;
+  row.head = Eigen::Vector3d(0.1, -0.3, 2.8);
+  row.right_hand = Eigen::Vector3d(-0.5, -0.2, 2.4);  // raised and stretched
+  row.left_hand = Eigen::Vector3d(0.3, 0.5, 2.9);     // hanging
+  PhaseEstimate estimate;
+  estimate.mapped_hand_camera = Eigen::Vector3d(-0.4, -0.2, 2.3);
+  estimate.mapped_hand_posterior_camera = Eigen::Vector3d(-0.41, -0.21, 2.3);
+  estimate.shoulder_camera = Eigen::Vector3d(-0.07, -0.08, 2.85);
+  estimate.head_camera = Eigen::Vector3d(0.11, -0.31, 2.82);
+  estimate.arm_length_m = 0.66;
+  const direction::EstimatorOptions options;
+
+  // No hand from the cascade: the most extended one, and the cascade's shoulder on its side.
+  direction::DirectionInput in = MakeDirectionInput(row, estimate, options);
+  EXPECT_EQ(in.pointing_hand, Hand::kRight);
+  ASSERT_TRUE(in.parts.right_shoulder);
+  EXPECT_TRUE(in.parts.right_shoulder->isApprox(*estimate.shoulder_camera));
+  EXPECT_FALSE(in.parts.left_shoulder);
+  EXPECT_TRUE(in.mapped_hand->isApprox(*estimate.mapped_hand_camera));
+  EXPECT_TRUE(in.mapped_hand_posterior->isApprox(*estimate.mapped_hand_posterior_camera));
+  ASSERT_TRUE(in.body_head);
+  EXPECT_TRUE(in.body_head->isApprox(*estimate.head_camera));
+  EXPECT_TRUE(in.parts.head->isApprox(*row.head));  // the baselines keep the tracked head
+  EXPECT_DOUBLE_EQ(*in.arm_length_m, 0.66);
+
+  // The cascade's hand wins over extension; its shoulder goes to that side only.
+  estimate.pointing_hand = Hand::kLeft;
+  in = MakeDirectionInput(row, estimate, options);
+  EXPECT_EQ(in.pointing_hand, Hand::kLeft);
+  EXPECT_TRUE(in.parts.left_shoulder->isApprox(*estimate.shoulder_camera));
+  EXPECT_FALSE(in.parts.right_shoulder);
+
+  // A tracked shoulder is never replaced.
+  row.left_shoulder = Eigen::Vector3d(0.28, -0.1, 2.9);
+  in = MakeDirectionInput(row, estimate, options);
+  EXPECT_TRUE(in.parts.left_shoulder->isApprox(*row.left_shoulder));
+}
+
 TEST(Recognizer, SelectsTheLabelledTarget) {
   RecognizerSummary summary;
   const auto events =

@@ -8,7 +8,7 @@ target_compile_features(pointing_eval PUBLIC cxx_std_20)
 target_link_libraries(pointing_eval
   PUBLIC pointing::training pointing::dataset pointing::direction pointing::hmm pointing::sepo
     nlohmann_json::nlohmann_json
-  PRIVATE pointing::common spdlog::spdlog Threads::Threads)
+  PRIVATE pointing::pipeline pointing::common spdlog::spdlog Threads::Threads)
 
 add_executable(pointing-eval tools/pointing-eval.cpp)
 target_link_libraries(pointing-eval PRIVATE pointing::eval pointing::dataset pointing::common

@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "common/check.h"
+#include "pipeline/cascade_provider.h"
+#include "pipeline/recognizer.h"
 
 namespace pointing::eval {
 namespace {
@@ -105,22 +107,15 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     f.frame = row.frame;
     f.time_s = row.time_s;
     f.label = label;
-    f.phase = static_cast<Phase>(static_cast<int>(out.phase));
+    // The robot's view of the cascade's output and its input rule, so both score the same rays.
+    const pipeline::PhaseEstimate estimate = pipeline::ToPhaseEstimate(out);
+    f.phase = estimate.phase;
     f.carried = out.carried;
-    f.pointing_hand = static_cast<dataset::Hand>(static_cast<int>(out.pointing_hand));
-    f.log_likelihoods = out.log_likelihoods;
+    f.pointing_hand = estimate.pointing_hand;
+    f.log_likelihoods = estimate.log_likelihoods;
 
-    // The robot's rule (pipeline::MakeDirectionInput goes through the same function).
-    direction::CascadeCues cues;
-    cues.pointing_hand = f.pointing_hand;
-    cues.mapped_hand = out.mapped_hand_camera;
-    cues.mapped_hand_posterior = out.mapped_hand_posterior_camera;
-    if (out.body) {
-      cues.shoulder = out.body->shoulder_camera;
-      cues.head = out.body->head_camera;
-      if (out.body->arm_length_m > 0) cues.arm_length_m = out.body->arm_length_m;
-    }
-    direction::DirectionInput input = direction::MakeDirectionInput(row, cues, options.estimators);
+    direction::DirectionInput input =
+        pipeline::MakeDirectionInput(row, estimate, options.estimators);
     if (options.oracle_hand && label.hand != dataset::Hand::kNone) input.pointing_hand = label.hand;
     for (int e = 0; e < kEstimatorCount; ++e) f.rays[e] = estimators[e]->Estimate(input);
 
