@@ -140,24 +140,22 @@ std::optional<BodyEstimate> BodyEstimator::Update(const BodyFrame& frame, bool a
     const double confirm = options_.confirming_raise_deg;
     const bool left_up = confirm > 0 && a_left > confirm,
                right_up = confirm > 0 && a_right > confirm;
-    const Hand up_hand = left_up ? Hand::kLeft : Hand::kRight;
+    const auto chosen_up = [&] { return hand_choice == Hand::kLeft ? left_up : right_up; };
     if (left_up && right_up) {
       // pointing high and confirming: hold the hand chosen before the raise
     } else if ((left_up || right_up) &&
                (left_up ? a_right : a_left) >= options_.confirming_pointing_min_deg) {
       // The raised one confirms, unless it was already pointing high before the other rose.
-      if (!(pointing_high && up_hand == hand_choice))
-        hand_choice = left_up ? Hand::kRight : Hand::kLeft;
+      if (!(pointing_high && chosen_up())) hand_choice = left_up ? Hand::kRight : Hand::kLeft;
     } else {
       if (hand_choice == Hand::kRight && a_left > a_right + options_.hand_switch_margin_deg)
         hand_choice = Hand::kLeft;
       if (hand_choice == Hand::kLeft && a_right > a_left + options_.hand_switch_margin_deg)
         hand_choice = Hand::kRight;
       // A hand above confirming_raise_deg with the other one hanging points high.
-      if ((left_up || right_up) && up_hand == hand_choice) pointing_high = true;
+      if (chosen_up()) pointing_high = true;
     }
-    if (!((left_up || right_up) && (hand_choice == Hand::kLeft ? left_up : right_up)))
-      pointing_high = false;
+    if (!chosen_up()) pointing_high = false;
   } else if (left_h && !right_h &&
              AngleFromDownDeg(*left_h - shoulder_of(Hand::kLeft), up) >=
                  options_.single_hand_switch_deg) {
