@@ -33,10 +33,14 @@ std::vector<std::string> SplitList(const std::string& s) {
   return out;
 }
 
+std::string FeatureSetName(const pointing::hmm::SpottingOptions& o) {
+  return !o.observed_hand ? "paper" : o.observed_velocity ? "observed_velocity" : "observed_hand";
+}
+
 int Run(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("pointing-train");
   spdlog::set_default_logger(logger);
-  std::string data_dir, out_dir, subjects, exclude, input, decision;
+  std::string data_dir, out_dir, subjects, exclude, input, decision, features;
   pointing::training::TrainOptions options;
   po::options_description desc("pointing-train: train the cascade HMMs from a dataset");
   desc.add_options()("help,h", "show this help")(
@@ -55,6 +59,10 @@ int Run(int argc, char** argv) {
       "stage-1 output stage 2 is trained on: state_mean (eq. 3, the paper) or posterior")(
       "all-windows",
       "train stage 2 on every window labelled by its last frame, not only whole segments")(
+      "features",
+      po::value<std::string>(&features)->default_value(FeatureSetName(options.spotting)),
+      "stage-2 features: paper (6: the mapped hand and its velocity), observed_hand (9: and the "
+      "tracked hand) or observed_velocity (12: and the tracked hand's velocity)")(
       "decision",
       po::value<std::string>(&decision)->default_value(
           pointing::hmm::SpottingDecisionName(options.spotting.decision)),
@@ -88,6 +96,13 @@ int Run(int argc, char** argv) {
     throw po::error("--decision must be window or network, not '" + decision + "'");
   }
   if (vm.count("all-windows")) options.whole_windows_only = false;
+  if (features == "paper" || features == "observed_hand" || features == "observed_velocity") {
+    options.spotting.observed_hand = features != "paper";
+    options.spotting.observed_velocity = features == "observed_velocity";
+  } else {
+    throw po::error("--features must be paper, observed_hand or observed_velocity, not '" +
+                    features + "'");
+  }
   options.spotting.Validate();
   options.subjects = SplitList(subjects);
   options.exclude_subjects = SplitList(exclude);

@@ -30,7 +30,8 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
       filter_(stage1_.get()),
       window_(stage2_ ? stage2_->options().model_fps : window.model_fps,
               stage2_ ? stage2_->options().window_frames() : window.window_frames(),
-              (stage2_ ? stage2_->options() : window).feature_dim() - 6),
+              (stage2_ ? stage2_->options() : window).observed_hand ? 3 : 0,
+              (stage2_ ? stage2_->options() : window).observed_velocity ? 3 : 0),
       window_options_(stage2_ ? stage2_->options() : window) {
   window_options_.Validate();
   if (stage2_ && stage2_->options().decision == SpottingDecision::kNetwork)
@@ -86,6 +87,13 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     out.ray_posterior_camera = last_.ray_posterior_camera;
     out.phase = last_.phase;
     out.log_likelihoods = last_.log_likelihoods;
+    // The network decision steps on without an observation (a hand lost while rising reaches
+    // point_to after move_to's mean length instead of freezing in move_to).
+    if (phase_filter_ && last_hand_time_s_ && std::isfinite(frame.time_s) &&
+        ModelTick(frame.time_s, period, &next_tick_s_)) {
+      out.phase = phase_filter_->Predict();
+      last_.phase = out.phase;
+    }
     if (last_hand_time_s_ && std::isfinite(frame.time_s) &&
         frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
       filter_.Reset();

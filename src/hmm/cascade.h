@@ -2,9 +2,9 @@
 // ray) -> stage-2 spotting HMMs (phase), one tracked frame at a time.
 //
 // Per-frame outcomes are return values: a frame without a head or without the pointing hand is
-// "carried" (the previous state, ray and phase are repeated, flagged `carried`, until
-// reset_after_s has passed) and never enters the filters, so NaN or missing parts cannot reach the
-// state.
+// "carried" (the previous state and ray are repeated, flagged `carried`, until reset_after_s has
+// passed; the network decision's phase steps on without an observation, PhaseFilter::Predict) and
+// never enters the filters, so NaN or missing parts cannot reach the state.
 #pragma once
 
 #include <Eigen/Core>

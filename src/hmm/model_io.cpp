@@ -370,8 +370,11 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
     e << f;
   if (o.observed_hand)
     for (const char* f : {"hand_outward_m", "hand_up_m", "hand_forward_m"}) e << f;
+  if (o.observed_velocity)
+    for (const char* f : {"hand_v_outward_mps", "hand_v_up_mps", "hand_v_forward_mps"}) e << f;
   e << YAML::EndSeq;
   e << YAML::Key << "observed_hand" << YAML::Value << o.observed_hand;
+  e << YAML::Key << "observed_velocity" << YAML::Value << o.observed_velocity;
   e << YAML::Key << "log_prior" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.log_prior[0]
     << o.log_prior[1] << o.log_prior[2] << YAML::EndSeq;
   e << YAML::Key << "input" << YAML::Value << SpottingInputName(o.input);
@@ -420,6 +423,17 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
     o.observed_hand = r.Get(root, "observed_hand", "").as<bool>();
   } catch (const YAML::Exception&) {
     r.Fail("observed_hand", "expected true or false");
+  }
+  // Optional: files written before it have none and hold 9 (or 6) features.
+  o.observed_velocity = false;
+  if (root["observed_velocity"]) {
+    try {
+      o.observed_velocity = root["observed_velocity"].as<bool>();
+    } catch (const YAML::Exception&) {
+      r.Fail("observed_velocity", "expected true or false");
+    }
+    if (o.observed_velocity && !o.observed_hand)
+      r.Fail("observed_velocity", "needs observed_hand: true");
   }
   const Eigen::VectorXd prior = r.Vector(r.Get(root, "log_prior", ""), "log_prior", kPhaseCount);
   for (int c = 0; c < kPhaseCount; ++c) o.log_prior[c] = prior(c);

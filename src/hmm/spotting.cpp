@@ -34,6 +34,8 @@ void SpottingOptions::Validate() const {
   POINTING_CHECK(self_transition > 0 && self_transition < 1,
                  "SpottingOptions.self_transition must be in (0, 1)");
   POINTING_CHECK(max_iterations >= 0, "SpottingOptions.max_iterations must be >= 0");
+  POINTING_CHECK(observed_hand || !observed_velocity,
+                 "SpottingOptions.observed_velocity needs observed_hand");
   for (double p : log_prior)
     POINTING_CHECK(std::isfinite(p), "SpottingOptions.log_prior must be finite");
   for (int c = 0; c < kPhaseCount; ++c) {
@@ -114,6 +116,17 @@ Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
     total = alpha_.sum();
   }
   alpha_ /= total;
+  return Decide(posterior);
+}
+
+Phase PhaseFilter::Predict(std::array<double, kPhaseCount>* posterior) {
+  predicted_.noalias() = transition_.transpose() * alpha_;
+  alpha_ = predicted_ / predicted_.sum();
+  return Decide(posterior);
+}
+
+Phase PhaseFilter::Decide(std::array<double, kPhaseCount>* posterior) const {
+  const int s = states_per_class_;
   std::array<double, kPhaseCount> p{};
   int best = 0;
   for (int c = 0; c < kPhaseCount; ++c) {
@@ -142,7 +155,7 @@ SpottingModel::SpottingModel(const SpottingOptions& options, std::array<Hmm, kPh
   options_.Validate();
   for (const Hmm& m : models_)
     POINTING_CHECK(m.dim() == options_.feature_dim(),
-                   "spotting HMMs must have feature_dim() (6, or 9 with observed_hand) dimensions");
+                   "spotting HMMs must have feature_dim() (6, 9 or 12) dimensions");
 }
 
 SpottingModel SpottingModel::Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
@@ -195,10 +208,16 @@ Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelih
   return static_cast<Phase>(best);
 }
 
-FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim)
-    : model_fps_(model_fps), window_frames_(window_frames), extra_dim_(extra_dim) {
-  POINTING_CHECK(model_fps > 0 && window_frames >= 1 && extra_dim >= 0,
-                 "FeatureWindow needs fps > 0, frames >= 1 and extra_dim >= 0");
+FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim,
+                             int extra_velocity_dim)
+    : model_fps_(model_fps),
+      window_frames_(window_frames),
+      extra_dim_(extra_dim),
+      extra_velocity_dim_(extra_velocity_dim) {
+  POINTING_CHECK(model_fps > 0 && window_frames >= 1 && extra_dim >= 0 && extra_velocity_dim >= 0 &&
+                     extra_velocity_dim <= extra_dim,
+                 "FeatureWindow needs fps > 0, frames >= 1 and 0 <= extra_velocity_dim <= "
+                 "extra_dim");
 }
 
 void FeatureWindow::Reset() { head_ = size_ = 0; }
@@ -254,11 +273,14 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
     }
   }
   Sequence& features = *out;
-  features.resize(6 + extra_dim_, n);
+  features.resize(6 + extra_dim_ + extra_velocity_dim_, n);
+  const int v = extra_velocity_dim_;
   for (int i = 0; i < n; ++i) {
     features.block<3, 1>(0, i) = p.block<3, 1>(0, i + 1);
     features.block<3, 1>(3, i) = (p.block<3, 1>(0, i + 1) - p.block<3, 1>(0, i)) * model_fps_;
-    if (extra_dim_ > 0) features.col(i).tail(extra_dim_) = p.col(i + 1).tail(extra_dim_);
+    if (extra_dim_ > 0) features.col(i).segment(6, extra_dim_) = p.col(i + 1).tail(extra_dim_);
+    if (v > 0)
+      features.col(i).tail(v) = (p.col(i + 1).segment(3, v) - p.col(i).segment(3, v)) * model_fps_;
   }
   return true;
 }

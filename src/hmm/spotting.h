@@ -7,8 +7,11 @@
 // frame period): 6D, the paper's features. With SpottingOptions::observed_hand the observed
 // (tracked) hand relative to the shoulder, metres, follows as 3 more rows (9D): the mapped hand
 // lies on the hemisphere and so cannot tell a hand held at the chest or the head from a pointing
-// one. The window is defined in seconds and resampled onto the model's own rate, so a
-// model trained at 10 frames/s scores 30 or 50 frames/s input on the same time grid.
+// one. With SpottingOptions::observed_velocity the observed hand's velocity (m/s) follows as 3
+// more rows (12D): the mapped hand moves in whole grid steps and lags the start of a movement
+// (a move_to onset, the return after a point_to). The window is defined in seconds and resampled
+// onto the model's own rate, so a model trained at 10 frames/s scores 30 or 50 frames/s input on
+// the same time grid.
 #pragma once
 
 #include <Eigen/Core>
@@ -78,12 +81,15 @@ struct SpottingOptions {
   std::array<double, 3> log_prior{0.0, 0.0, 0.0};
   /// Append the observed hand (3 rows) to the paper's 6 features; see the file comment.
   bool observed_hand = true;
+  /// Append the observed hand's velocity (3 rows, m/s) after it; needs observed_hand.
+  /// Leave-one-subject-out on the seed-1 corpus: PRR 0.755 -> 0.807 (docs/results.md).
+  bool observed_velocity = true;
   /// kNetwork by default: PRR 0.747 -> 0.773 on the seed-1 corpus (docs/results.md).
   SpottingDecision decision = SpottingDecision::kNetwork;
   PhaseNetworkOptions network;  ///< used when decision == kNetwork
 
-  /// Rows of a feature column: 6, or 9 with observed_hand.
-  int feature_dim() const { return observed_hand ? 9 : 6; }
+  /// Rows of a feature column: 6, 9 with observed_hand, 12 with observed_velocity too.
+  int feature_dim() const { return 6 + (observed_hand ? 3 : 0) + (observed_velocity ? 3 : 0); }
   /// Window length in model frames: round(window_s * model_fps), at least 2.
   int window_frames() const;
   /// @throws std::invalid_argument naming the first bad field.
@@ -138,10 +144,16 @@ class PhaseFilter {
   /// probabilities when non-null.
   Phase Update(const Eigen::Ref<const Eigen::VectorXd>& column,
                std::array<double, kPhaseCount>* posterior = nullptr);
+  /// One model frame without an observation (the hand unseen): the transitions alone move the
+  /// filtered probability (a missing observation's likelihood is 1). Returns as Update.
+  Phase Predict(std::array<double, kPhaseCount>* posterior = nullptr);
   /// The joined transition matrix (rows sum to 1), for tests.
   const Eigen::MatrixXd& transition() const { return transition_; }
 
  private:
+  // The class of largest filtered probability; the three class probabilities into `posterior`.
+  Phase Decide(std::array<double, kPhaseCount>* posterior) const;
+
   const SpottingModel* model_;
   int states_per_class_ = 0;
   Eigen::MatrixXd transition_;
@@ -154,14 +166,16 @@ class PhaseFilter {
 /// latest pushed time; samples at t_end - k / model_fps are interpolated linearly in time.
 class FeatureWindow {
  public:
-  /// `extra_dim` rows (interpolated, no velocity) follow the 6 position/velocity rows.
-  FeatureWindow(double model_fps, int window_frames, int extra_dim = 0);
+  /// `extra_dim` interpolated rows follow the 6 position/velocity rows, then the velocities
+  /// (per second) of the first `extra_velocity_dim` of them.
+  FeatureWindow(double model_fps, int window_frames, int extra_dim = 0, int extra_velocity_dim = 0);
   void Reset();
   /// Appends one stage-1 position (arm frame, metres) and the extra rows. Times must increase; a
   /// time that does not (a repeated frame) and non-finite values are ignored.
   void Push(double time_s, const Eigen::Vector3d& position_arm,
             const Eigen::Ref<const Eigen::VectorXd>& extra = Eigen::VectorXd());
-  /// (6 + extra_dim) x window_frames features, or nullopt while the history is too short.
+  /// (6 + extra_dim + extra_velocity_dim) x window_frames features, or nullopt while the history is
+  /// too short.
   std::optional<Sequence> Window() const;
   /// The same into `features` (resized only when its shape differs: allocation-free online);
   /// false, `features` untouched, while the history is too short.
@@ -178,6 +192,7 @@ class FeatureWindow {
   double model_fps_;
   int window_frames_;
   int extra_dim_;
+  int extra_velocity_dim_;
   // The history, a ring of size_ samples from head_: grows to its steady size once, then Push
   // allocates nothing.
   std::vector<Sample> ring_;

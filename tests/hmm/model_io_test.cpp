@@ -108,15 +108,16 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   std::array<std::vector<Sequence>, kPhaseCount> windows;
   for (int c = 0; c < 3; ++c)
     for (int i = 0; i < 20; ++i)
-      windows[c].push_back(Sequence::NullaryExpr(9, 5, [&] { return n(rng) + c; }));
-  SpottingOptions so;
+      windows[c].push_back(Sequence::NullaryExpr(12, 5, [&] { return n(rng) + c; }));
+  SpottingOptions so;  // 12 features: the observed hand and its velocity
   so.log_prior = {-0.5, -1.5, -1.0};
   so.max_iterations = 3;
   const SpottingModel s = SpottingModel::Train(windows, so);
   SaveSpottingModel(dir_ / kSpottingFile, s);
   const SpottingModel s2 = LoadSpottingModel(dir_ / kSpottingFile);
   EXPECT_EQ(s2.options().window_frames(), 5);
-  EXPECT_EQ(s2.options().feature_dim(), 9);
+  EXPECT_EQ(s2.options().feature_dim(), 12);
+  EXPECT_TRUE(s2.options().observed_velocity);
   EXPECT_EQ(s2.options().log_prior, so.log_prior);
   const auto a = s.LogLikelihoods(windows[1][0]);
   const auto b = s2.LogLikelihoods(windows[1][0]);
@@ -154,6 +155,38 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
     ADD_FAILURE() << "no error";
   } catch (const FileError& e) {
     EXPECT_EQ(e.where(), "classes.move_to");
+  }
+}
+
+// Files written before `observed_velocity` existed hold 9 features and load as such; a true flag
+// without the observed hand is refused by key.
+TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::array<std::vector<Sequence>, kPhaseCount> windows;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 20; ++i)
+      windows[c].push_back(Sequence::NullaryExpr(9, 5, [&] { return n(rng) + c; }));
+  SpottingOptions so;
+  so.observed_velocity = false;
+  so.max_iterations = 2;
+  SaveSpottingModel(dir_ / "nine.yml", SpottingModel::Train(windows, so));
+  std::string text = ReadTextFile(dir_ / "nine.yml");
+  ASSERT_NE(text.find("observed_velocity: false\n"), std::string::npos);
+  text = std::regex_replace(text, std::regex("observed_velocity: false\n"), "");
+  WriteFileAtomically(dir_ / "old.yml", text);
+  const SpottingModel old = LoadSpottingModel(dir_ / "old.yml");
+  EXPECT_FALSE(old.options().observed_velocity);
+  EXPECT_EQ(old.options().feature_dim(), 9);
+
+  text = std::regex_replace(text, std::regex("observed_hand: true"),
+                            "observed_hand: false\nobserved_velocity: true");
+  WriteFileAtomically(dir_ / "contradiction.yml", text);
+  try {
+    LoadSpottingModel(dir_ / "contradiction.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "observed_velocity");
   }
 }
 

@@ -35,9 +35,47 @@ TEST(FeatureWindow, SameWindowAtTenThirtyAndFiftyFramesPerSecond) {
   EXPECT_TRUE(at_end[0].block(0, 4, 3, 1).isApprox(Path(2.0), 1e-12));
 }
 
+// The extra rows' velocities are the same finite difference at the model rate as the stage-1
+// position's, whatever the camera rate: a second path pushed as the extra rows gives, in rows
+// 9-11, the velocity the 6-row window computes for it in rows 3-5.
+TEST(FeatureWindow, ExtraVelocityRowsAreTheFiniteDifferenceOfTheExtraRows) {
+  const auto other = [](double t) { return Eigen::Vector3d(std::cos(t), 0.5 * t, -0.2 * t * t); };
+  for (double fps : {10.0, 30.0}) {
+    FeatureWindow with_extra(10.0, 5, 3, 3);
+    FeatureWindow alone(10.0, 5);
+    const int frames = static_cast<int>(std::lround(2.0 * fps));
+    for (int i = 0; i <= frames; ++i) {
+      const double t = i / fps;
+      with_extra.Push(t, Path(t), other(t));
+      alone.Push(t, other(t));
+    }
+    const auto w = with_extra.Window();
+    const auto a = alone.Window();
+    ASSERT_TRUE(w && a);
+    ASSERT_EQ(w->rows(), 12);
+    EXPECT_LT((w->middleRows(6, 3) - a->topRows(3)).cwiseAbs().maxCoeff(), 1e-12) << fps;
+    EXPECT_LT((w->bottomRows(3) - a->middleRows(3, 3)).cwiseAbs().maxCoeff(), 1e-12) << fps;
+    // y = 0.5 t moves at 0.5 m/s.
+    EXPECT_NEAR((*w)(10, 4), 0.5, 1e-9) << fps;
+  }
+  EXPECT_THROW(FeatureWindow(10.0, 5, 2, 3), std::invalid_argument);
+}
+
+TEST(SpottingOptions, ObservedVelocityNeedsTheObservedHand) {
+  SpottingOptions o;
+  EXPECT_EQ(o.feature_dim(), 12);
+  o.observed_velocity = false;
+  EXPECT_EQ(o.feature_dim(), 9);
+  o.observed_hand = false;
+  EXPECT_EQ(o.feature_dim(), 6);
+  o.observed_velocity = true;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
 TEST(SpottingModel, LogPriorShiftsTheDecision) {
   SpottingOptions o;
   o.observed_hand = false;
+  o.observed_velocity = false;
   std::array<Hmm, kPhaseCount> models;
   for (int c = 0; c < 3; ++c)
     models[c] = Hmm(Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Ones(1, 1),
@@ -96,6 +134,7 @@ TEST(SpottingModel, ClassifiesSeparableWindowsAndExposesThreeLikelihoods) {
   SpottingTrainingSummary s;
   SpottingOptions o;
   o.observed_hand = false;  // the paper's 6 features
+  o.observed_velocity = false;
   const SpottingModel m = SpottingModel::Train(train, o, &s);
   for (int c = 0; c < 3; ++c) {
     EXPECT_EQ(s.windows[c], 80);
@@ -138,6 +177,7 @@ SpottingModel SeparableModel(SpottingDecision decision) {
     for (int i = 0; i < 80; ++i) train[c].push_back(SyntheticWindow(c, rng));
   SpottingOptions o;
   o.observed_hand = false;
+  o.observed_velocity = false;
   o.decision = decision;
   o.network.emission_weight = 1.0;
   return SpottingModel::Train(train, o);
@@ -201,6 +241,43 @@ TEST(PhaseFilter, FollowsNonGestureMoveToPointTo) {
   }
   EXPECT_GE(correct, total - 2);  // at most one frame of lag at each of the two switches
   EXPECT_THROW(f.Update(Eigen::VectorXd::Constant(6, NAN)), std::invalid_argument);
+}
+
+// Property: a frame without an observation is a frame whose emission is the same for every
+// state. Two filters, one given a column that all nine states score equally, one Predict().
+TEST(PhaseFilter, PredictIsAnUpdateWhoseEmissionIsTheSameForEveryState) {
+  const SpottingModel trained = SeparableModel(SpottingDecision::kNetwork);
+  std::array<Hmm, kPhaseCount> flat = trained.models();
+  const GaussianMixture same = GaussianMixture::Isotropic(Eigen::VectorXd::Zero(6), 1.0);
+  for (Hmm& h : flat)
+    h = Hmm(h.initial(), h.transition(), std::vector<GaussianMixture>(h.states(), same));
+  const SpottingModel uniform(trained.options(), flat);
+  PhaseFilter observed(&uniform), predicted(&uniform);
+  std::mt19937_64 rng(6);
+  for (int t = 0; t < 25; ++t) {
+    std::array<double, kPhaseCount> a{}, b{};
+    const Phase pa = observed.Update(SyntheticWindow(t % 3, rng).col(2), &a);
+    const Phase pb = predicted.Predict(&b);
+    EXPECT_EQ(pa, pb) << t;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 1e-12) << t << " " << c;
+  }
+}
+
+// Without observations the grammar alone moves the phase: from move_to on to point_to (its
+// likeliest successor), and the probabilities stay a distribution.
+TEST(PhaseFilter, PredictFromMoveToReachesPointTo) {
+  const SpottingModel m = SeparableModel(SpottingDecision::kNetwork);
+  PhaseFilter f(&m);
+  std::mt19937_64 rng(5);
+  for (int c : {0, 0, 0, 1, 1, 1}) f.Update(SyntheticWindow(c, rng).col(2));
+  std::array<double, kPhaseCount> p{};
+  ASSERT_EQ(f.Update(SyntheticWindow(1, rng).col(2), &p), Phase::kMoveTo);
+  bool reached = false;
+  for (int t = 0; t < 20 && !reached; ++t) {
+    reached = f.Predict(&p) == Phase::kPointTo;
+    EXPECT_NEAR(p[0] + p[1] + p[2], 1.0, 1e-12);
+  }
+  EXPECT_TRUE(reached);
 }
 
 TEST(SpottingOptions, NetworkRowsMustSumToOne) {

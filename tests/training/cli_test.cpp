@@ -68,7 +68,21 @@ TEST_F(TrainCli, DecisionNetworkAndPosteriorInputAreWritten) {
   EXPECT_EQ(Written().input, hmm::SpottingInput::kPosterior);
 }
 
+TEST_F(TrainCli, FeatureSetsAreWritten) {
+  ASSERT_EQ(Train(""), 0) << Stderr();
+  EXPECT_EQ(Written().feature_dim(), 12);
+  ASSERT_EQ(Train("--features observed_hand"), 0) << Stderr();
+  EXPECT_TRUE(Written().observed_hand);
+  EXPECT_FALSE(Written().observed_velocity);
+  ASSERT_EQ(Train("--features paper"), 0) << Stderr();
+  EXPECT_EQ(Written().feature_dim(), 6);
+}
+
 TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
+  EXPECT_EQ(Train("--features all"), 2);
+  EXPECT_EQ(Stderr(),
+            "pointing-train: --features must be paper, observed_hand or observed_velocity, not "
+            "'all' (see --help)\n");
   EXPECT_EQ(Train("--decision vote"), 2);
   EXPECT_EQ(Stderr(),
             "pointing-train: --decision must be window or network, not 'vote' (see --help)\n");
