@@ -297,8 +297,9 @@ Models LoadModels(const std::filesystem::path& models_dir) {
 }
 
 std::vector<hmm::CascadeOutput> RunCascade(const dataset::Dataset& data, const dataset::Take& take,
-                                           const Models& models, const TrainOptions& options) {
-  hmm::CascadeOptions co;
+                                           const Models& models, const TrainOptions& options,
+                                           const hmm::CascadeOptions& run) {
+  hmm::CascadeOptions co = run;
   co.body = BodyOptionsFor(data, take, options);
   hmm::Cascade cascade(models.hemisphere, models.spotting, co);
   std::vector<hmm::CascadeOutput> out;

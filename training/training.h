@@ -102,8 +102,10 @@ void SaveModels(const std::filesystem::path& models_dir, const Models& models);
 /// @throws FileError naming the file and key.
 Models LoadModels(const std::filesystem::path& models_dir);
 
-/// Runs a fresh cascade over every row of a take.
+/// Runs a fresh cascade over every row of a take; `run` gives the run-time options (its
+/// body options are replaced by BodyOptionsFor the take).
 std::vector<hmm::CascadeOutput> RunCascade(const dataset::Dataset& data, const dataset::Take& take,
-                                           const Models& models, const TrainOptions& options = {});
+                                           const Models& models, const TrainOptions& options = {},
+                                           const hmm::CascadeOptions& run = {});
 
 }  // namespace pointing::training

@@ -34,9 +34,15 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
               (stage2_ ? stage2_->options() : window).observed_velocity ? 3 : 0),
       window_options_(stage2_ ? stage2_->options() : window) {
   window_options_.Validate();
-  if (stage2_ && stage2_->options().decision == SpottingDecision::kNetwork)
-    phase_filter_ = std::make_unique<PhaseFilter>(stage2_.get());
   POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");
+  POINTING_CHECK(options_.decision_lag_s >= 0 && std::isfinite(options_.decision_lag_s),
+                 "CascadeOptions.decision_lag_s must be >= 0");
+  if (stage2_ && stage2_->options().decision == SpottingDecision::kNetwork) {
+    const int lag =
+        static_cast<int>(std::lround(options_.decision_lag_s * stage2_->options().model_fps));
+    phase_filter_ = std::make_unique<PhaseFilter>(stage2_.get(), lag);
+    tick_times_.assign(lag + 1, 0.0);
+  }
 }
 
 void Cascade::Reset() {
@@ -49,6 +55,14 @@ void Cascade::Reset() {
   next_tick_s_.reset();
   next_body_tick_s_.reset();
   last_step_.reset();
+  tick_ring_head_ = -1;
+}
+
+double Cascade::PhaseStepTime(double time_s) {
+  const int slots = static_cast<int>(tick_times_.size());
+  tick_ring_head_ = (tick_ring_head_ + 1) % slots;
+  tick_times_[tick_ring_head_] = time_s;
+  return tick_times_[(tick_ring_head_ - phase_filter_->lag() + slots) % slots];
 }
 
 namespace {
@@ -86,13 +100,16 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     out.ray_camera = last_.ray_camera;
     out.ray_posterior_camera = last_.ray_posterior_camera;
     out.phase = last_.phase;
+    out.phase_time_s = last_.phase_time_s;
     out.log_likelihoods = last_.log_likelihoods;
     // The network decision steps on without an observation (a hand lost while rising reaches
     // point_to after move_to's mean length instead of freezing in move_to).
     if (phase_filter_ && last_hand_time_s_ && std::isfinite(frame.time_s) &&
         ModelTick(frame.time_s, period, &next_tick_s_)) {
       out.phase = phase_filter_->Predict();
+      out.phase_time_s = PhaseStepTime(frame.time_s);
       last_.phase = out.phase;
+      last_.phase_time_s = out.phase_time_s;
     }
     if (last_hand_time_s_ && std::isfinite(frame.time_s) &&
         frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
@@ -108,6 +125,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
       out.ray_camera.reset();
       out.ray_posterior_camera.reset();
       out.phase = Phase::kNonGesture;
+      out.phase_time_s = frame.time_s;
       out.log_likelihoods.reset();
     }
     return out;
@@ -143,6 +161,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   out.ray_posterior_camera = RayThrough(head, *out.mapped_hand_posterior_camera);
 
   out.phase = last_.phase;
+  out.phase_time_s = last_.phase_time_s;
   out.log_likelihoods = last_.log_likelihoods;
   if (!tick) {
     last_ = out;
@@ -161,10 +180,16 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   if (full && options_.output_window) out.window = window_buffer_;
   if (full && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(window_buffer_, &stage2_workspaces_);
-    out.phase = phase_filter_ ? phase_filter_->Update(window_buffer_.col(window_buffer_.cols() - 1))
-                              : stage2_->Classify(*out.log_likelihoods);
-  } else if (!full) {
+    if (phase_filter_) {
+      out.phase = phase_filter_->Update(window_buffer_.col(window_buffer_.cols() - 1));
+      out.phase_time_s = PhaseStepTime(frame.time_s);
+    } else {
+      out.phase = stage2_->Classify(*out.log_likelihoods);
+      out.phase_time_s = frame.time_s;
+    }
+  } else {
     out.phase = Phase::kNonGesture;
+    out.phase_time_s = frame.time_s;
     out.log_likelihoods.reset();
   }
   last_ = out;

@@ -11,6 +11,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "hmm/body.h"
 #include "hmm/hemisphere.h"
@@ -38,6 +39,10 @@ struct CascadeOptions {
   /// Copy each tick's feature window into CascadeOutput::window (training reads it). Off, the
   /// window stays in the cascade's own buffer and a frame allocates nothing (the onboard chain).
   bool output_window = true;
+  /// Network decision only: decide the phase this long after the frame it is about (a fixed-lag
+  /// smoother, PhaseFilter), seconds, rounded to whole model frames. 0 = filtering: the phase of
+  /// the newest frame. CascadeOutput::phase_time_s says which frame a decision is about.
+  double decision_lag_s = 0.2;
 };
 
 struct CascadeOutput {
@@ -53,6 +58,9 @@ struct CascadeOutput {
   std::optional<Ray> ray_camera;                                ///< head through mu(q_t)
   std::optional<Ray> ray_posterior_camera;                      ///< head through the posterior hand
   Phase phase = Phase::kNonGesture;  ///< eq. 6; non_gesture until a window is full
+  /// Time of the frame `phase` is about: time_s, or up to CascadeOptions::decision_lag_s before
+  /// it (the phase of that earlier frame, decided now).
+  double phase_time_s = 0.0;
   /// log p(O | lambda_C) of the current window (index = Phase), nullopt until a window is full.
   std::optional<std::array<double, kPhaseCount>> log_likelihoods;
   /// The feature_dim x window_frames features scored on this frame (training reads them);
@@ -88,6 +96,11 @@ class Cascade {
   std::optional<double> next_tick_s_;       // model clock of stages 1 and 2
   std::optional<double> next_body_tick_s_;  // model clock of the body estimator's state
   std::optional<HemisphereFilter::Step> last_step_;
+  // Times of the phase filter's last lag_frames + 1 steps (a ring; its newest at tick_ring_head_).
+  std::vector<double> tick_times_;
+  int tick_ring_head_ = -1;
+  // Records a phase-filter step at time_s; returns the time of the frame its decision is about.
+  double PhaseStepTime(double time_s);
 };
 
 }  // namespace pointing::hmm

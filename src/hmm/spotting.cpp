@@ -58,8 +58,10 @@ void SpottingOptions::Validate() const {
                  "SpottingOptions.network.switch_floor must be in [0, 1)");
 }
 
-PhaseFilter::PhaseFilter(const SpottingModel* model) : model_(model) {
+PhaseFilter::PhaseFilter(const SpottingModel* model, int lag_frames)
+    : model_(model), lag_frames_(lag_frames) {
   POINTING_CHECK(model_ != nullptr, "PhaseFilter needs a spotting model");
+  POINTING_CHECK(lag_frames_ >= 0, "PhaseFilter: the lag must be >= 0 frames");
   const SpottingOptions& o = model_->options();
   o.Validate();
   states_per_class_ = model_->models()[0].states();
@@ -86,12 +88,21 @@ PhaseFilter::PhaseFilter(const SpottingModel* model) : model_(model) {
   alpha_.resize(n);
   predicted_.resize(n);
   log_b_.resize(n);
+  emission_.resize(n);
+  ones_ = Eigen::VectorXd::Ones(n);
+  alphas_.assign(lag_frames_ + 1, Eigen::VectorXd::Zero(n));
+  emissions_.assign(lag_frames_ + 1, Eigen::VectorXd::Zero(n));
+  beta_.resize(n);
+  scratch_.resize(n);
+  gamma_.resize(n);
   Reset();
 }
 
 void PhaseFilter::Reset() {
   alpha_.setZero();
   alpha_(0) = 1.0;  // first state of non_gesture
+  newest_ = -1;
+  count_ = 0;
 }
 
 Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
@@ -106,31 +117,59 @@ Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
           o.network.emission_weight * model_->models()[c].emissions()[i].LogDensity(column.data());
   predicted_.noalias() = transition_.transpose() * alpha_;
   const double m = log_b_.maxCoeff();
+  emission_ = (log_b_.array() - m).exp();
   double total = 0.0;
   for (Eigen::Index j = 0; j < alpha_.size(); ++j) {
-    alpha_(j) = predicted_(j) * std::exp(log_b_(j) - m);
+    alpha_(j) = predicted_(j) * emission_(j);
     total += alpha_(j);
   }
   if (!(total > 0) || !std::isfinite(total)) {
-    alpha_ = (log_b_.array() - m).exp();  // no mass where the frame is possible: restart
+    alpha_ = emission_;  // no mass where the frame is possible: restart
     total = alpha_.sum();
   }
   alpha_ /= total;
-  return Decide(posterior);
+  return Push(emission_, posterior);
 }
 
 Phase PhaseFilter::Predict(std::array<double, kPhaseCount>* posterior) {
   predicted_.noalias() = transition_.transpose() * alpha_;
   alpha_ = predicted_ / predicted_.sum();
-  return Decide(posterior);
+  return Push(ones_, posterior);
 }
 
-Phase PhaseFilter::Decide(std::array<double, kPhaseCount>* posterior) const {
+Phase PhaseFilter::Push(const Eigen::VectorXd& scaled_emission,
+                        std::array<double, kPhaseCount>* posterior) {
+  const int slots = lag_frames_ + 1;
+  newest_ = (newest_ + 1) % slots;
+  alphas_[newest_] = alpha_;
+  emissions_[newest_] = scaled_emission;
+  count_ = std::min(count_ + 1, slots);
+  const int back = lag();
+  if (back == 0) {
+    gamma_ = alpha_;
+  } else {
+    // beta_k = A (b_(k+1) .* beta_(k+1)), beta_t = 1, normalised at each step (scale-free).
+    beta_.setOnes();
+    for (int i = 0; i < back; ++i) {
+      const int k1 = (newest_ - i + slots) % slots;  // frame k + 1
+      scratch_ = emissions_[k1].cwiseProduct(beta_);
+      beta_.noalias() = transition_ * scratch_;
+      const double norm = beta_.sum();
+      if (norm > 0 && std::isfinite(norm)) beta_ /= norm;
+    }
+    gamma_ = alphas_[(newest_ - back + slots) % slots].cwiseProduct(beta_);
+    const double total = gamma_.sum();
+    if (total > 0 && std::isfinite(total)) {
+      gamma_ /= total;
+    } else {
+      gamma_ = alphas_[(newest_ - back + slots) % slots];
+    }
+  }
   const int s = states_per_class_;
   std::array<double, kPhaseCount> p{};
   int best = 0;
   for (int c = 0; c < kPhaseCount; ++c) {
-    p[c] = alpha_.segment(c * s, s).sum();
+    p[c] = gamma_.segment(c * s, s).sum();
     if (p[c] > p[best]) best = c;
   }
   if (posterior) *posterior = p;

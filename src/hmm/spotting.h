@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -133,33 +134,52 @@ class SpottingModel {
 /// model frame. Within a class the trained transitions hold; from every state of class c the
 /// segment ends with probability 1 / (mean_segment_s[c] * model_fps) (at most 0.9) and moves to
 /// the first state of class c' with switch_probability[c][c'].
+///
+/// With `lag_frames` L > 0 the decision is fixed-lag smoothed: after model frame t it is about
+/// frame t - L, P(q_(t-L) | o_1..o_t) (the forward variables of t - L times the backward
+/// variables over the L newer frames), so a phase change is seen with the frames that follow it,
+/// at the price of L model frames of latency. Right after Reset the decision is about the oldest
+/// frame since (lag() ticks back, fewer than L).
 class PhaseFilter {
  public:
-  /// `model` must outlive the filter. @throws std::invalid_argument on bad network options.
-  explicit PhaseFilter(const SpottingModel* model);
+  /// `model` must outlive the filter. @throws std::invalid_argument on bad network options or a
+  /// negative lag.
+  explicit PhaseFilter(const SpottingModel* model, int lag_frames = 0);
   /// Back to the first state of non_gesture.
   void Reset();
   /// One model frame: `column` is the newest feature column (feature_dim rows, finite).
-  /// Returns the class of largest filtered probability; `posterior` gets the three class
-  /// probabilities when non-null.
+  /// Returns the class of largest (smoothed) probability of the frame lag() frames back;
+  /// `posterior` gets the three class probabilities when non-null.
   Phase Update(const Eigen::Ref<const Eigen::VectorXd>& column,
                std::array<double, kPhaseCount>* posterior = nullptr);
   /// One model frame without an observation (the hand unseen): the transitions alone move the
   /// filtered probability (a missing observation's likelihood is 1). Returns as Update.
   Phase Predict(std::array<double, kPhaseCount>* posterior = nullptr);
+  /// Model frames between the newest one and the one the last decision is about (0..L).
+  int lag() const { return std::max(0, std::min(count_ - 1, lag_frames_)); }
+  int lag_frames() const { return lag_frames_; }
   /// The joined transition matrix (rows sum to 1), for tests.
   const Eigen::MatrixXd& transition() const { return transition_; }
 
  private:
-  // The class of largest filtered probability; the three class probabilities into `posterior`.
-  Phase Decide(std::array<double, kPhaseCount>* posterior) const;
+  // Stores the newest filtered vector alpha_ and its scaled emissions, then decides.
+  Phase Push(const Eigen::VectorXd& scaled_emission, std::array<double, kPhaseCount>* posterior);
 
   const SpottingModel* model_;
+  int lag_frames_ = 0;
   int states_per_class_ = 0;
   Eigen::MatrixXd transition_;
   Eigen::VectorXd alpha_;
   Eigen::VectorXd predicted_;
   Eigen::VectorXd log_b_;
+  Eigen::VectorXd emission_;  // exp(weighted log b - max) of the newest frame
+  Eigen::VectorXd ones_;
+  // The last lag_frames + 1 frames' filtered vectors and scaled emissions (a ring from newest_).
+  std::vector<Eigen::VectorXd> alphas_;
+  std::vector<Eigen::VectorXd> emissions_;
+  int newest_ = -1;
+  int count_ = 0;  // frames since Reset, capped at lag_frames + 1
+  Eigen::VectorXd beta_, scratch_, gamma_;
 };
 
 /// Online resampler of the stage-1 hand onto the model's time grid. The window ends at the

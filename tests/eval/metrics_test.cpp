@@ -239,6 +239,13 @@ TEST(Metrics, DelayOnCraftedOnsets) {
   EXPECT_NEAR(*m.delay_s, 0.3, 1e-9);
   EXPECT_EQ(m.onsets, 4);
   EXPECT_EQ(m.missed_onsets, 1);
+
+  // The same decisions known 0.2 s after their frames (a decision lag): every delay grows by it.
+  TakeRecord lagged = take;
+  for (FrameRecord& f : lagged.frames) f.phase_known_s = f.time_s + 0.2;
+  const Metrics ml = ComputeMetrics(std::vector<TakeRecord>{lagged});
+  ASSERT_TRUE(ml.delay_s);
+  EXPECT_NEAR(*ml.delay_s, 0.5, 1e-9);
 }
 
 TEST(Metrics, TargetSelectionRateAndEndToEnd) {

@@ -1,5 +1,7 @@
 #include "hmm/cascade.h"
 
+#include "hmm/model_io.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -189,6 +191,40 @@ TEST(Cascade, CarriedOutputsExpireAfterResetAfter) {
   out = c.Process(Person(2.1, Eigen::Vector3d(-0.25, -0.2, 2.5)));
   EXPECT_FALSE(out.carried);
   EXPECT_TRUE(out.ray_camera.has_value());
+}
+
+// With the network decision and a lag, each decision is about the model tick decision_lag_s
+// before the frame (once the filter has that much history), and the phase of a frame whose hand
+// is unseen still steps on the model clock; with lag 0 it is about the frame itself.
+TEST(Cascade, DecisionIsAboutTheFrameDecisionLagEarlier) {
+  auto stage1 = std::make_shared<const HemisphereModel>(
+      LoadHemisphereModel(POINTING_SOURCE_DIR "/models/hemisphere.yml"));
+  auto stage2 = std::make_shared<const SpottingModel>(
+      LoadSpottingModel(POINTING_SOURCE_DIR "/models/spotting.yml"));
+  ASSERT_EQ(stage2->options().decision, SpottingDecision::kNetwork);
+  for (double lag_s : {0.0, 0.2}) {
+    CascadeOptions options;
+    options.decision_lag_s = lag_s;
+    Cascade c(stage1, stage2, options);
+    const int window = stage2->options().window_frames();
+    for (int i = 0; i < 30; ++i) {
+      const double t = 0.1 * i;
+      BodyFrame f = Person(t, Eigen::Vector3d(-0.25 - 0.01 * i, -0.2, 2.5));
+      if (i == 20) f.right_hand_camera.reset();  // carried: the phase still steps
+      const CascadeOutput out = c.Process(f);
+      // Filter steps so far: one per tick from the first full window on.
+      const int steps = i - window + 1;
+      if (steps <= 0) {
+        EXPECT_DOUBLE_EQ(out.phase_time_s, t) << i;
+        continue;
+      }
+      const int back = std::min(steps - 1, static_cast<int>(std::lround(lag_s * 10)));
+      EXPECT_NEAR(out.phase_time_s, t - 0.1 * back, 1e-9) << "lag " << lag_s << " frame " << i;
+    }
+  }
+  CascadeOptions bad;
+  bad.decision_lag_s = -0.1;
+  EXPECT_THROW(Cascade(stage1, stage2, bad), std::invalid_argument);
 }
 
 // A 10 frames/s camera's timestamps jitter (here +-20 ms): every frame is still a model tick.

@@ -243,6 +243,33 @@ TEST(PhaseFilter, FollowsNonGestureMoveToPointTo) {
   EXPECT_THROW(f.Update(Eigen::VectorXd::Constant(6, NAN)), std::invalid_argument);
 }
 
+// Property: with a lag of L frames the decision after frame t is the forward-backward posterior
+// P(q_(t-L) | o_1..o_t) of the joined 9-state HMM (about frame 0 while t < L), summed per class.
+TEST(PhaseFilter, FixedLagDecisionEqualsForwardBackwardOnTheJoinedHmm) {
+  const SpottingModel m = SeparableModel(SpottingDecision::kNetwork);
+  std::vector<GaussianMixture> emissions;
+  for (const Hmm& h : m.models())
+    for (const auto& e : h.emissions()) emissions.push_back(e);
+  std::mt19937_64 rng(9);
+  Sequence o(6, 14);
+  for (int t = 0; t < 14; ++t) o.col(t) = SyntheticWindow(t < 5 ? 0 : (t < 8 ? 1 : 2), rng).col(2);
+  for (int lag : {0, 1, 3}) {
+    PhaseFilter f(&m, lag);
+    const Hmm joined(f.transition().row(0).transpose(), f.transition(), emissions);
+    for (int t = 0; t < 14; ++t) {
+      std::array<double, kPhaseCount> p{};
+      f.Update(o.col(t), &p);
+      const int about = std::max(0, t - lag);
+      EXPECT_EQ(f.lag(), t - about);
+      const Eigen::MatrixXd gamma = joined.Posteriors(o.leftCols(t + 1));
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(p[c], gamma.col(about).segment(3 * c, 3).sum(), 1e-9)
+            << "lag " << lag << " t " << t << " class " << c;
+    }
+  }
+  EXPECT_THROW(PhaseFilter(&m, -1), std::invalid_argument);
+}
+
 // Property: a frame without an observation is a frame whose emission is the same for every
 // state. Two filters, one given a column that all nine states score equally, one Predict().
 TEST(PhaseFilter, PredictIsAnUpdateWhoseEmissionIsTheSameForEveryState) {

@@ -68,6 +68,8 @@ bool EvalOptions::IsValid(std::string* why) const {
   std::string sub;
   if (!estimators.IsValid(&sub)) return fail("estimators: " + sub);
   if (!task.IsValid(&sub)) return fail("task: " + sub);
+  if (!(cascade.decision_lag_s >= 0 && cascade.decision_lag_s <= 10))
+    return fail("cascade.decision_lag_s must be in [0, 10] s");
   return true;
 }
 
@@ -88,7 +90,12 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
   for (const auto& label : *take.labels) labels[label.frame] = &label;
 
   const std::vector<hmm::CascadeOutput> outputs =
-      training::RunCascade(data, take, models, options.training);
+      training::RunCascade(data, take, models, options.training, options.cascade);
+  // Each decision is about the frame at its phase_time_s (later than that with a decision lag):
+  // a frame takes the newest decision about the latest decided frame at or before it.
+  std::map<double, std::pair<Phase, double>> decisions;  // phase_time_s -> (phase, known at)
+  for (const hmm::CascadeOutput& out : outputs)
+    decisions[out.phase_time_s] = {static_cast<Phase>(static_cast<int>(out.phase)), out.time_s};
   TakeRecord record;
   record.subject = take.subject;
   record.take = take.name;
@@ -109,7 +116,12 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     f.label = label;
     // The robot's view of the cascade's output and its input rule, so both score the same rays.
     const pipeline::PhaseEstimate estimate = pipeline::ToPhaseEstimate(out);
-    f.phase = estimate.phase;
+    f.phase = Phase::kNonGesture;
+    if (auto d = decisions.upper_bound(row.time_s + 1e-9); d != decisions.begin()) {
+      --d;
+      f.phase = d->second.first;
+      f.phase_known_s = std::max(row.time_s, d->second.second);
+    }
     f.carried = out.carried;
     f.pointing_hand = estimate.pointing_hand;
     f.log_likelihoods = estimate.log_likelihoods;

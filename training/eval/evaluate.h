@@ -40,6 +40,9 @@ struct EvalOptions {
   /// training::BodyOptionsFor, the body options the test takes are run with: the same floor and
   /// meta.yml rules in training and testing.
   training::TrainOptions training;
+  /// The cascade's run-time options on the test takes (decision_lag_s, reset_after_s, ...); its
+  /// body options come from `training` per take.
+  hmm::CascadeOptions cascade;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;
 

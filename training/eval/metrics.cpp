@@ -130,7 +130,8 @@ Metrics ComputeMetrics(std::span<const TakeRecord* const> takes, const MetricsOp
                                 frames[j].label.gesture == f.label.gesture;
              ++j) {
           if (frames[j].phase == Phase::kPointTo) {
-            delay = frames[j].time_s - f.time_s;
+            // A decision lag counts in full: the delay runs to when the decision is known.
+            delay = frames[j].phase_known_s.value_or(frames[j].time_s) - f.time_s;
             break;
           }
         }

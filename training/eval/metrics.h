@@ -41,6 +41,9 @@ struct FrameRecord {
   double time_s = 0.0;
   dataset::LabelRow label;                             ///< the truth
   dataset::Phase phase = dataset::Phase::kNonGesture;  ///< the cascade's decision (eq. 6)
+  /// When that decision was known, seconds: later than time_s with CascadeOptions::
+  /// decision_lag_s; nullopt = at time_s (a causal decision).
+  std::optional<double> phase_known_s;
   bool carried = false;  ///< the cascade repeated its previous output (no head or hand)
   dataset::Hand pointing_hand = dataset::Hand::kNone;  ///< the hand the cascade chose
   /// log p(O | lambda_C) per class (index = Phase), nullopt until the cascade's window is full.

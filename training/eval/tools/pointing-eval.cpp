@@ -36,6 +36,9 @@ int Run(int argc, char** argv) {
       "estimator reported as `default` and used for target selection, cursor and guidance")(
       "threads", po::value(&options.threads)->default_value(options.threads), "folds run at once")(
       "no-plots", po::bool_switch(&no_plots), "do not run plots.py")(
+      "decision-lag-s",
+      po::value(&options.cascade.decision_lag_s)->default_value(options.cascade.decision_lag_s),
+      "phase decided this long after the frame it is about (fixed-lag smoothing), seconds")(
       "oracle-hand", po::bool_switch(&options.oracle_hand),
       "diagnostic: non-HMM estimators use the labelled hand, not the cascade's choice")(
       "python", po::value<std::string>(),
