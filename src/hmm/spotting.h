@@ -63,8 +63,10 @@ struct PhaseNetworkOptions {
 };
 
 struct SpottingOptions {
-  /// Stage-1 output the features are made from (a property of the trained model).
-  SpottingInput input = SpottingInput::kStateMean;
+  /// Stage-1 output the features are made from (a property of the trained model). The paper
+  /// feeds mu(q_t) (kStateMean); the posterior direction moves smoothly instead of in grid steps:
+  /// leave-one-subject-out PRR 84.05 -> 84.88 %, Move_To recall 63.1 -> 67.5 % (docs/results.md).
+  SpottingInput input = SpottingInput::kPosterior;
   double model_fps = 10.0;  ///< rate the window is resampled to, frames/s (paper: ~10)
   double window_s = 0.5;    ///< window length, seconds (paper: 5 frames at 10 frames/s)
   int states = 3;           ///< per HMM (paper: 3, left-right)
