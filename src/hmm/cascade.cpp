@@ -41,7 +41,6 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
     const int lag =
         static_cast<int>(std::lround(options_.decision_lag_s * stage2_->options().model_fps));
     phase_filter_ = std::make_unique<PhaseFilter>(stage2_.get(), lag);
-    tick_times_.assign(lag + 1, 0.0);
   }
 }
 
@@ -55,14 +54,6 @@ void Cascade::Reset() {
   next_tick_s_.reset();
   next_body_tick_s_.reset();
   last_step_.reset();
-  tick_ring_head_ = -1;
-}
-
-double Cascade::PhaseStepTime(double time_s) {
-  const int slots = static_cast<int>(tick_times_.size());
-  tick_ring_head_ = (tick_ring_head_ + 1) % slots;
-  tick_times_[tick_ring_head_] = time_s;
-  return tick_times_[(tick_ring_head_ - phase_filter_->lag() + slots) % slots];
 }
 
 namespace {
@@ -106,8 +97,8 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     // point_to after move_to's mean length instead of freezing in move_to).
     if (phase_filter_ && last_hand_time_s_ && std::isfinite(frame.time_s) &&
         ModelTick(frame.time_s, period, &next_tick_s_)) {
-      out.phase = phase_filter_->Predict();
-      out.phase_time_s = PhaseStepTime(frame.time_s);
+      out.phase = phase_filter_->Predict(nullptr, frame.time_s);
+      out.phase_time_s = phase_filter_->decided_time_s();
       last_.phase = out.phase;
       last_.phase_time_s = out.phase_time_s;
     }
@@ -181,8 +172,9 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   if (full && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(window_buffer_, &stage2_workspaces_);
     if (phase_filter_) {
-      out.phase = phase_filter_->Update(window_buffer_.col(window_buffer_.cols() - 1));
-      out.phase_time_s = PhaseStepTime(frame.time_s);
+      out.phase = phase_filter_->Update(window_buffer_.col(window_buffer_.cols() - 1), nullptr,
+                                        frame.time_s);
+      out.phase_time_s = phase_filter_->decided_time_s();
     } else {
       out.phase = stage2_->Classify(*out.log_likelihoods);
       out.phase_time_s = frame.time_s;

@@ -11,7 +11,6 @@
 #include <array>
 #include <memory>
 #include <optional>
-#include <vector>
 
 #include "hmm/body.h"
 #include "hmm/hemisphere.h"
@@ -96,11 +95,6 @@ class Cascade {
   std::optional<double> next_tick_s_;       // model clock of stages 1 and 2
   std::optional<double> next_body_tick_s_;  // model clock of the body estimator's state
   std::optional<HemisphereFilter::Step> last_step_;
-  // Times of the phase filter's last lag_frames + 1 steps (a ring; its newest at tick_ring_head_).
-  std::vector<double> tick_times_;
-  int tick_ring_head_ = -1;
-  // Records a phase-filter step at time_s; returns the time of the frame its decision is about.
-  double PhaseStepTime(double time_s);
 };
 
 }  // namespace pointing::hmm

@@ -92,6 +92,7 @@ PhaseFilter::PhaseFilter(const SpottingModel* model, int lag_frames)
   ones_ = Eigen::VectorXd::Ones(n);
   alphas_.assign(lag_frames_ + 1, Eigen::VectorXd::Zero(n));
   emissions_.assign(lag_frames_ + 1, Eigen::VectorXd::Zero(n));
+  times_.assign(lag_frames_ + 1, 0.0);
   beta_.resize(n);
   scratch_.resize(n);
   gamma_.resize(n);
@@ -106,7 +107,7 @@ void PhaseFilter::Reset() {
 }
 
 Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
-                          std::array<double, kPhaseCount>* posterior) {
+                          std::array<double, kPhaseCount>* posterior, double time_s) {
   const SpottingOptions& o = model_->options();
   POINTING_CHECK(column.size() == o.feature_dim() && column.allFinite(),
                  "PhaseFilter::Update needs a finite column of feature_dim() rows");
@@ -128,21 +129,27 @@ Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
     total = alpha_.sum();
   }
   alpha_ /= total;
-  return Push(emission_, posterior);
+  return Push(emission_, time_s, posterior);
 }
 
-Phase PhaseFilter::Predict(std::array<double, kPhaseCount>* posterior) {
+Phase PhaseFilter::Predict(std::array<double, kPhaseCount>* posterior, double time_s) {
   predicted_.noalias() = transition_.transpose() * alpha_;
   alpha_ = predicted_ / predicted_.sum();
-  return Push(ones_, posterior);
+  return Push(ones_, time_s, posterior);
 }
 
-Phase PhaseFilter::Push(const Eigen::VectorXd& scaled_emission,
+double PhaseFilter::decided_time_s() const {
+  const int slots = lag_frames_ + 1;
+  return times_[(newest_ - lag() + slots) % slots];
+}
+
+Phase PhaseFilter::Push(const Eigen::VectorXd& scaled_emission, double time_s,
                         std::array<double, kPhaseCount>* posterior) {
   const int slots = lag_frames_ + 1;
   newest_ = (newest_ + 1) % slots;
   alphas_[newest_] = alpha_;
   emissions_[newest_] = scaled_emission;
+  times_[newest_] = time_s;
   count_ = std::min(count_ + 1, slots);
   const int back = lag();
   if (back == 0) {
@@ -157,12 +164,13 @@ Phase PhaseFilter::Push(const Eigen::VectorXd& scaled_emission,
       const double norm = beta_.sum();
       if (norm > 0 && std::isfinite(norm)) beta_ /= norm;
     }
-    gamma_ = alphas_[(newest_ - back + slots) % slots].cwiseProduct(beta_);
+    const Eigen::VectorXd& alpha_k = alphas_[(newest_ - back + slots) % slots];
+    gamma_ = alpha_k.cwiseProduct(beta_);
     const double total = gamma_.sum();
     if (total > 0 && std::isfinite(total)) {
       gamma_ /= total;
     } else {
-      gamma_ = alphas_[(newest_ - back + slots) % slots];
+      gamma_ = alpha_k;
     }
   }
   const int s = states_per_class_;

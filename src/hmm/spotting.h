@@ -149,23 +149,25 @@ class PhaseFilter {
   explicit PhaseFilter(const SpottingModel* model, int lag_frames = 0);
   /// Back to the first state of non_gesture.
   void Reset();
-  /// One model frame: `column` is the newest feature column (feature_dim rows, finite).
-  /// Returns the class of largest (smoothed) probability of the frame lag() frames back;
+  /// One model frame at `time_s`: `column` is the newest feature column (feature_dim rows,
+  /// finite). Returns the class of largest (smoothed) probability of the frame lag() frames back;
   /// `posterior` gets the three class probabilities when non-null.
   Phase Update(const Eigen::Ref<const Eigen::VectorXd>& column,
-               std::array<double, kPhaseCount>* posterior = nullptr);
+               std::array<double, kPhaseCount>* posterior = nullptr, double time_s = 0.0);
   /// One model frame without an observation (the hand unseen): the transitions alone move the
   /// filtered probability (a missing observation's likelihood is 1). Returns as Update.
-  Phase Predict(std::array<double, kPhaseCount>* posterior = nullptr);
+  Phase Predict(std::array<double, kPhaseCount>* posterior = nullptr, double time_s = 0.0);
   /// Model frames between the newest one and the one the last decision is about (0..L).
   int lag() const { return std::max(0, std::min(count_ - 1, lag_frames_)); }
-  int lag_frames() const { return lag_frames_; }
+  /// The time_s given with the frame the last decision is about.
+  double decided_time_s() const;
   /// The joined transition matrix (rows sum to 1), for tests.
   const Eigen::MatrixXd& transition() const { return transition_; }
 
  private:
-  // Stores the newest filtered vector alpha_ and its scaled emissions, then decides.
-  Phase Push(const Eigen::VectorXd& scaled_emission, std::array<double, kPhaseCount>* posterior);
+  // Stores the newest filtered vector alpha_, its scaled emissions and its time, then decides.
+  Phase Push(const Eigen::VectorXd& scaled_emission, double time_s,
+             std::array<double, kPhaseCount>* posterior);
 
   const SpottingModel* model_;
   int lag_frames_ = 0;
@@ -176,9 +178,11 @@ class PhaseFilter {
   Eigen::VectorXd log_b_;
   Eigen::VectorXd emission_;  // exp(weighted log b - max) of the newest frame
   Eigen::VectorXd ones_;
-  // The last lag_frames + 1 frames' filtered vectors and scaled emissions (a ring from newest_).
+  // The last lag_frames + 1 frames' filtered vectors, scaled emissions and times (a ring from
+  // newest_).
   std::vector<Eigen::VectorXd> alphas_;
   std::vector<Eigen::VectorXd> emissions_;
+  std::vector<double> times_;
   int newest_ = -1;
   int count_ = 0;  // frames since Reset, capped at lag_frames + 1
   Eigen::VectorXd beta_, scratch_, gamma_;

@@ -19,6 +19,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// 20 windows of 5 frames per class, `dim` features, unit noise around the class index.
+std::array<std::vector<Sequence>, kPhaseCount> RandomWindows(int dim, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::array<std::vector<Sequence>, kPhaseCount> windows;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 20; ++i)
+      windows[c].push_back(Sequence::NullaryExpr(dim, 5, [&] { return n(rng) + c; }));
+  return windows;
+}
+
 class ModelIo : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -103,12 +114,7 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   for (int j = 0; j < 101; ++j)
     EXPECT_DOUBLE_EQ(h2.hmm().emissions()[j].LogDensity(o), h.hmm().emissions()[j].LogDensity(o));
 
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::array<std::vector<Sequence>, kPhaseCount> windows;
-  for (int c = 0; c < 3; ++c)
-    for (int i = 0; i < 20; ++i)
-      windows[c].push_back(Sequence::NullaryExpr(12, 5, [&] { return n(rng) + c; }));
+  const auto windows = RandomWindows(12, 5);
   SpottingOptions so;  // 12 features: the observed hand and its velocity
   so.log_prior = {-0.5, -1.5, -1.0};
   so.max_iterations = 3;
@@ -161,12 +167,7 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
 // Files written before `observed_velocity` existed hold 9 features and load as such; a true flag
 // without the observed hand is refused by key.
 TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::array<std::vector<Sequence>, kPhaseCount> windows;
-  for (int c = 0; c < 3; ++c)
-    for (int i = 0; i < 20; ++i)
-      windows[c].push_back(Sequence::NullaryExpr(9, 5, [&] { return n(rng) + c; }));
+  const auto windows = RandomWindows(9, 7);
   SpottingOptions so;
   so.observed_velocity = false;
   so.max_iterations = 2;
