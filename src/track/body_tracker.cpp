@@ -94,8 +94,9 @@ std::string BodyTrackerSummary::BriefReport() const {
   std::ostringstream out;
   out << "frames=" << frames << " detections full/hand=" << full_detections << "/"
       << hand_detections << " face VJ/fallback=" << face_viola_jones << "/" << face_fallback
-      << " failures=" << failures << " observed head/left/right=" << observed_frames[0] << "/"
-      << observed_frames[1] << "/" << observed_frames[2];
+      << " failures=" << failures << " identity swaps=" << identity_swaps
+      << " observed head/left/right=" << observed_frames[0] << "/" << observed_frames[1] << "/"
+      << observed_frames[2];
   return out.str();
 }
 
@@ -137,6 +138,9 @@ struct BodyTracker::Impl {
   // The face's velocity smoothed over redetection.heading_smoothing_s, m/s (zero after a full
   // detection): tells a person walking across the view.
   Eigen::Vector3d face_velocity_mps = Eigen::Vector3d::Zero();
+  // Which hand is which is unknown: a hand was lost near the other (hands crossing in front of
+  // the body). Hands are not reported until they rest on their own sides again.
+  bool hands_ambiguous = false;
   cv::Mat gray;
   // Per-frame storage, reserved once (no allocation per frame).
   std::vector<cv::Rect> exclude;        ///< hand detection's excluded windows
@@ -157,6 +161,10 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
   POINTING_CHECK(options.similarity.failure_frames >= 1,
                  "SimilarityOptions::failure_frames must be >= 1");
   POINTING_CHECK(options.hand_redetect_interval >= 1, "hand_redetect_interval must be >= 1");
+  POINTING_CHECK(std::isfinite(options.redetection.ambiguity_distance_m),
+                 "HandRedetectionOptions::ambiguity_distance_m must be finite");
+  POINTING_CHECK(options.redetection.front_of_face_m > 0.0,
+                 "HandRedetectionOptions::front_of_face_m must be > 0");
   POINTING_CHECK(options.redetection.confirm_frames >= 0,
                  "redetection.confirm_frames must be >= 0");
   impl_ = std::make_unique<Impl>(camera, options);
@@ -175,6 +183,7 @@ void BodyTracker::Reset() {
     p.has_detection = false;
   }
   impl_->have_person = false;
+  impl_->hands_ambiguous = false;
   impl_->skin.reset();
 }
 
@@ -490,9 +499,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       part.predicted = b.p_camera;
       part.filter.Initialize(b.p_camera, 0.0, 0.0);
       Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
-      if (Likelihood(camera_, lo, part, b.p_camera, true) < options_.similarity.min_confidence) {
-        spdlog::debug("frame {}: hand {} rejects blob ({:.2f} {:.2f} {:.2f})", input.frame, i,
-                      b.p_camera.x(), b.p_camera.y(), b.p_camera.z());
+      const double likelihood = Likelihood(camera_, lo, part, b.p_camera, true);
+      if (likelihood < options_.similarity.min_confidence) {
+        spdlog::debug("frame {}: hand {} rejects blob ({:.2f} {:.2f} {:.2f}), likelihood {:.3f}",
+                      input.frame, i, b.p_camera.x(), b.p_camera.y(), b.p_camera.z(), likelihood);
         ++summary_.rejected_detections;
         return false;
       }
@@ -722,6 +732,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       }
     }
     const auto& so = options_.similarity;
+    std::array<bool, 3> lost_now{};
     for (int k = 0; k < n_active; ++k) {
       Part& part = m.parts[active[k]];
       part.estimate = part.filter.Estimate();
@@ -748,6 +759,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         part.tracked = false;
         part.has_previous = false;
         ++summary_.failures;
+        lost_now[active[k]] = true;
         spdlog::debug("frame {}: part {} lost (similarity {:.2f}, confidence {:.2f})", input.frame,
                       active[k], similarity, part.confidence);
         continue;
@@ -780,6 +792,45 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         hand.tracked = false;
         hand.has_previous = false;
         ++summary_.failures;
+        lost_now[i] = true;
+      }
+    }
+    // A hand lost near the other one (or two hands on top of each other) may come back as the
+    // other: identities are ambiguous until the hands rest apart again.
+    {
+      const double d = options_.redetection.ambiguity_distance_m;
+      const Part& l = m.parts[kLeft];
+      const Part& r = m.parts[kRight];
+      const auto last = [](const Part& p) -> std::optional<Eigen::Vector3d> {
+        if (p.tracked) return p.estimate;
+        if (p.has_memory) return p.good_estimate;
+        return std::nullopt;
+      };
+      bool near = false;
+      if (lost_now[kLeft] || lost_now[kRight]) {
+        const auto a = lost_now[kLeft] ? l.estimate : last(l);
+        const auto b = lost_now[kRight] ? r.estimate : last(r);
+        near = a && b && (*a - *b).norm() < d;
+        // Both hands lost within memory_frames of each other (fast moves, such as arms crossing at
+        // 10 frames/s, lose both): which blob is which is a guess, wherever they were.
+        const auto lost_recently = [&](const Part& p) {
+          return !p.tracked && p.has_memory &&
+                 p.frames_since_good <= options_.redetection.memory_frames;
+        };
+        near =
+            near || (lost_now[kLeft] && lost_recently(r)) || (lost_now[kRight] && lost_recently(l));
+      }
+      // Two tracked hands closer than they move against each other in a frame may have
+      // exchanged places (hands crossing fast at 10 frames/s); slow hands passing each other
+      // keep their tracks.
+      if (l.tracked && r.tracked) {
+        const double gap = (l.estimate - r.estimate).norm();
+        const double relative_step_m = (l.filter.velocity() - r.filter.velocity()).norm();
+        near = near || (gap < d && relative_step_m >= gap);
+      }
+      if (d > 0.0 && near && !m.hands_ambiguous) {
+        spdlog::debug("frame {}: hands ambiguous (lost near each other)", input.frame);
+        m.hands_ambiguous = true;
       }
     }
     if (!m.parts[kHead].tracked) {
@@ -796,11 +847,43 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
   }
 
+  // Ambiguous hands are told apart again by the paper's side rule once it cannot be wrong: each
+  // tracked hand rests (not front_of_face_m or more in front of the face, where crossed or
+  // raised hands are) clearly on one side, the two on different sides, or one so while the
+  // other is lost without memory. A pair on the wrong sides is swapped.
+  if (m.hands_ambiguous && m.parts[kHead].tracked) {
+    const auto& ro = options_.redetection;
+    const Eigen::Vector3d& face = m.parts[kHead].estimate;
+    const Eigen::Vector3d person_left =
+        PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
+    // +1 on the person's left, -1 on the right, 0 not resting on a side.
+    const auto rest_side = [&](const Part& p) {
+      if (!p.tracked || p.failing > 0 || face.z() - p.estimate.z() >= ro.front_of_face_m) return 0;
+      const double along = person_left.dot(p.estimate - face);
+      return along >= ro.min_side_m ? 1 : (along <= -ro.min_side_m ? -1 : 0);
+    };
+    const auto forgotten = [&](const Part& p) {
+      return !p.tracked && (!p.has_memory || p.frames_since_good > ro.memory_frames);
+    };
+    const int l = rest_side(m.parts[kLeft]), r = rest_side(m.parts[kRight]);
+    const bool resolved = (l != 0 && r != 0 && l != r) || (l != 0 && forgotten(m.parts[kRight])) ||
+                          (r != 0 && forgotten(m.parts[kLeft]));
+    if (resolved) {
+      if (l < 0 || r > 0) {
+        std::swap(m.parts[kLeft], m.parts[kRight]);
+        ++summary_.identity_swaps;
+      }
+      spdlog::debug("frame {}: hands told apart again{}", input.frame,
+                    l < 0 || r > 0 ? " (swapped)" : "");
+      m.hands_ambiguous = false;
+    }
+  }
+
   m.last_time_s = input.time_s;
   // Output.
   const auto fill_state = [&](int index, PartState* out) {
     const Part& part = m.parts[index];
-    if (!part.tracked ||
+    if (!part.tracked || (index != kHead && m.hands_ambiguous) ||
         (!part.detected_now && part.confidence < options_.similarity.min_confidence) ||
         (index != kHead && part.frames_tracked < options_.redetection.confirm_frames)) {
       return;

@@ -129,6 +129,15 @@ struct HandRedetectionOptions {
   double own_side_prior = 0.5;
   double other_side_prior = 0.0;
   double min_side_m = 0.08;
+  /// Crossing hands: a hand lost within this distance of the other (or two tracked hands within
+  /// half of it) may come back as the other one. Both are then not reported until each rests on
+  /// its own side again (at most front_of_face_m in front of the face, min_side_m off its
+  /// vertical line), where the side rule tells them apart (swapping the two tracks if needed);
+  /// metres, <= 0 = off.
+  double ambiguity_distance_m = 0.3;
+  /// A hand this much nearer the camera than the face is raised or crossed, not resting, metres
+  /// (resting hands -0.12-0.09 m on rendered 320x240 takes, p5-p95; crossed arms ~0.2 m).
+  double front_of_face_m = 0.15;
   /// A face lost less than person_memory_frames ago is re-detected only in person candidates
   /// within person_gate_m + frames x person_gate_growth_m of where it was (horizontal distance
   /// from the candidate's box and depth difference), metres; a person who walked out of the view
@@ -216,6 +225,7 @@ struct BodyTrackerSummary {
   std::int64_t rejected_detections = 0;  ///< hand blobs whose centre scored below min_confidence
   std::int64_t person_refreshes = 0;     ///< person components segmented again for a lost hand
   std::int64_t removed_particles = 0;    ///< by repulsion
+  std::int64_t identity_swaps = 0;       ///< hand tracks swapped after an ambiguity
   std::array<std::int64_t, 3> observed_frames{};  ///< head, left hand, right hand
   std::string BriefReport() const;
 };

@@ -25,7 +25,8 @@ struct TrackedTake {
 
 /// Simulates subject `subject` (0-based) of a 640x480 dataset of `subjects` people, renders every
 /// frame and runs the tracker over it.
-inline TrackedTake Track(sim::Scenario scenario, int subjects, int subject, std::uint64_t seed) {
+inline TrackedTake Track(sim::Scenario scenario, int subjects, int subject, std::uint64_t seed,
+                         std::uint64_t tracker_seed = 1) {
   sim::SimulatorOptions so;
   so.subjects = subjects;
   so.seed = seed;
@@ -45,7 +46,9 @@ inline TrackedTake Track(sim::Scenario scenario, int subjects, int subject, std:
   // POINTING_TEST_VERBOSE=2: the tracker's debug log too (its decisions, on stderr).
   const char* verbose = std::getenv("POINTING_TEST_VERBOSE");
   if (verbose && std::string_view(verbose) == "2") spdlog::set_level(spdlog::level::debug);
-  BodyTracker tracker(out.camera);
+  BodyTrackerOptions tracker_options;
+  tracker_options.seed = tracker_seed;
+  BodyTracker tracker(out.camera, tracker_options);
   sim::RenderedFrame frame;
   for (std::size_t k = 0; k < out.take.poses.size(); ++k) {
     renderer.Render(out.take.poses[k], &frame);
