@@ -33,14 +33,10 @@ std::vector<std::string> SplitList(const std::string& s) {
   return out;
 }
 
-std::string FeatureSetName(const pointing::hmm::SpottingOptions& o) {
-  return !o.observed_hand ? "paper" : o.observed_velocity ? "observed_velocity" : "observed_hand";
-}
-
 int Run(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("pointing-train");
   spdlog::set_default_logger(logger);
-  std::string data_dir, out_dir, subjects, exclude, input, decision, features;
+  std::string data_dir, out_dir, subjects, exclude, input, decision, features, class_components;
   pointing::training::TrainOptions options;
   po::options_description desc("pointing-train: train the cascade HMMs from a dataset");
   desc.add_options()("help,h", "show this help")(
@@ -60,9 +56,16 @@ int Run(int argc, char** argv) {
       "all-windows",
       "train stage 2 on every window labelled by its last frame, not only whole segments")(
       "features",
-      po::value<std::string>(&features)->default_value(FeatureSetName(options.spotting)),
+      po::value<std::string>(&features)->default_value(
+          pointing::training::FeatureSetName(options.spotting)),
       "stage-2 features: paper (6: the mapped hand and its velocity), observed_hand (9: and the "
-      "tracked hand) or observed_velocity (12: and the tracked hand's velocity)")(
+      "tracked hand), observed_velocity (12: and the tracked hand's velocity) or observed_speed "
+      "(13: and its speed)")("observed-extension",
+                             po::bool_switch(&options.spotting.observed_extension),
+                             "stage-2 feature: append |observed hand - shoulder| (1 row, metres)")(
+      "class-components", po::value<std::string>(&class_components)->default_value(""),
+      "stage-2 Gaussians per state of non_gesture,move_to,point_to, e.g. 4,2,2 (0 = the "
+      "default 2, the paper's)")(
       "decision",
       po::value<std::string>(&decision)->default_value(
           pointing::hmm::SpottingDecisionName(options.spotting.decision)),
@@ -96,13 +99,20 @@ int Run(int argc, char** argv) {
     throw po::error("--decision must be window or network, not '" + decision + "'");
   }
   if (vm.count("all-windows")) options.whole_windows_only = false;
-  if (features == "paper" || features == "observed_hand" || features == "observed_velocity") {
-    options.spotting.observed_hand = features != "paper";
-    options.spotting.observed_velocity = features == "observed_velocity";
-  } else {
-    throw po::error("--features must be paper, observed_hand or observed_velocity, not '" +
-                    features + "'");
+  if (!pointing::training::SetFeatureSet(features, &options.spotting))
+    throw po::error(
+        "--features must be paper, observed_hand, observed_velocity or observed_speed, not '" +
+        features + "'");
+  if (!class_components.empty()) {
+    if (const auto k = pointing::training::ParseClassComponents(class_components)) {
+      options.spotting.class_components = *k;
+    } else {
+      throw po::error("--class-components must be three integers >= 0 such as 4,2,2, not '" +
+                      class_components + "'");
+    }
   }
+  if (options.spotting.observed_extension && !options.spotting.observed_hand)
+    throw po::error("--observed-extension needs --features observed_hand or observed_velocity");
   options.spotting.Validate();
   options.subjects = SplitList(subjects);
   options.exclude_subjects = SplitList(exclude);

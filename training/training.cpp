@@ -46,6 +46,46 @@ std::optional<Eigen::Vector3d> ExitPoint(const Eigen::Vector3d& head, const Eige
 
 }  // namespace
 
+std::string FeatureSetName(const hmm::SpottingOptions& o) {
+  if (!o.observed_hand) return "paper";
+  if (!o.observed_velocity) return "observed_hand";
+  return o.observed_speed ? "observed_speed" : "observed_velocity";
+}
+
+bool SetFeatureSet(const std::string& name, hmm::SpottingOptions* o) {
+  POINTING_CHECK(o != nullptr, "SetFeatureSet: null options");
+  int rows = 0;
+  for (const char* n : {"paper", "observed_hand", "observed_velocity", "observed_speed"}) {
+    if (name == n) break;
+    ++rows;
+  }
+  if (rows == 4) return false;
+  o->observed_hand = rows >= 1;
+  o->observed_velocity = rows >= 2;
+  o->observed_speed = rows >= 3;
+  return true;
+}
+
+std::optional<std::array<int, hmm::kPhaseCount>> ParseClassComponents(const std::string& text) {
+  std::array<int, hmm::kPhaseCount> out{};
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    if (n == hmm::kPhaseCount || item.empty()) return std::nullopt;
+    std::size_t used = 0;
+    try {
+      out[n] = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    if (used != item.size() || out[n] < 0) return std::nullopt;
+    ++n;
+  }
+  if (n != hmm::kPhaseCount || (!text.empty() && text.back() == ',')) return std::nullopt;
+  return out;
+}
+
 hmm::Phase ToPhase(dataset::Phase phase) {
   return static_cast<hmm::Phase>(static_cast<int>(phase));
 }

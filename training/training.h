@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,17 @@ struct TrainingSummary {
   /// Multi-line human-readable report (what pointing-train prints).
   std::string Report() const;
 };
+
+/// "k0,k1,k2" (Gaussians per state of non_gesture, move_to, point_to; 0 = SpottingOptions::
+/// components), as for SpottingOptions::class_components; nullopt unless three integers >= 0.
+std::optional<std::array<int, hmm::kPhaseCount>> ParseClassComponents(const std::string& text);
+
+/// The stage-2 feature set of `o`: paper (6), observed_hand (9), observed_velocity (12) or
+/// observed_speed (13: the default since the seventh session); observed_extension is separate.
+std::string FeatureSetName(const hmm::SpottingOptions& o);
+/// Sets observed_hand, observed_velocity and observed_speed from a FeatureSetName; false (o
+/// untouched) for any other name.
+bool SetFeatureSet(const std::string& name, hmm::SpottingOptions* o);
 
 /// dataset enums as hmm enums (a tracks.csv row as an hmm::BodyFrame: pipeline::ToBodyFrame).
 hmm::Phase ToPhase(dataset::Phase phase);

@@ -31,7 +31,9 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
       window_(stage2_ ? stage2_->options().model_fps : window.model_fps,
               stage2_ ? stage2_->options().window_frames() : window.window_frames(),
               (stage2_ ? stage2_->options() : window).observed_hand ? 3 : 0,
-              (stage2_ ? stage2_->options() : window).observed_velocity ? 3 : 0),
+              (stage2_ ? stage2_->options() : window).observed_velocity ? 3 : 0,
+              (stage2_ ? stage2_->options() : window).observed_extension,
+              (stage2_ ? stage2_->options() : window).observed_speed),
       window_options_(stage2_ ? stage2_->options() : window) {
   window_options_.Validate();
   POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");

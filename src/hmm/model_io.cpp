@@ -372,9 +372,16 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
     for (const char* f : {"hand_outward_m", "hand_up_m", "hand_forward_m"}) e << f;
   if (o.observed_velocity)
     for (const char* f : {"hand_v_outward_mps", "hand_v_up_mps", "hand_v_forward_mps"}) e << f;
+  if (o.observed_extension) e << "hand_extension_m";
+  if (o.observed_speed) e << "hand_speed_mps";
   e << YAML::EndSeq;
   e << YAML::Key << "observed_hand" << YAML::Value << o.observed_hand;
   e << YAML::Key << "observed_velocity" << YAML::Value << o.observed_velocity;
+  e << YAML::Key << "observed_extension" << YAML::Value << o.observed_extension;
+  e << YAML::Key << "observed_speed" << YAML::Value << o.observed_speed;
+  e << YAML::Key << "class_components" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int c = 0; c < kPhaseCount; ++c) e << o.components_of(static_cast<Phase>(c));
+  e << YAML::EndSeq;
   e << YAML::Key << "log_prior" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.log_prior[0]
     << o.log_prior[1] << o.log_prior[2] << YAML::EndSeq;
   e << YAML::Key << "input" << YAML::Value << SpottingInputName(o.input);
@@ -435,6 +442,21 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
     if (o.observed_velocity && !o.observed_hand)
       r.Fail("observed_velocity", "needs observed_hand: true");
   }
+  // Optional too (files written before them have neither row).
+  const auto flag = [&](const char* key) {
+    if (!root[key]) return false;
+    try {
+      return root[key].as<bool>();
+    } catch (const YAML::Exception&) {
+      r.Fail(key, "expected true or false");
+    }
+  };
+  o.observed_extension = flag("observed_extension");
+  if (o.observed_extension && !o.observed_hand)
+    r.Fail("observed_extension", "needs observed_hand: true");
+  o.observed_speed = flag("observed_speed");
+  if (o.observed_speed && !o.observed_velocity)
+    r.Fail("observed_speed", "needs observed_velocity: true");
   const Eigen::VectorXd prior = r.Vector(r.Get(root, "log_prior", ""), "log_prior", kPhaseCount);
   for (int c = 0; c < kPhaseCount; ++c) o.log_prior[c] = prior(c);
   o.model_fps = r.Double(r.Get(root, "model_fps", ""), "model_fps");
@@ -485,7 +507,24 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
     models[c] = r.HmmBody(r.Get(classes, name, "classes"), "classes." + name, o.feature_dim());
   }
   o.states = models[0].states();
+  for (int c = 1; c < kPhaseCount; ++c)
+    if (models[c].states() != o.states)
+      r.Fail("classes." + std::string(PhaseName(static_cast<Phase>(c))) + ".states",
+             "expected " + std::to_string(o.states) + " (every class the same)");
   o.components = models[0].emissions()[0].components();
+  // Each class's body holds its own components; class_components (optional: files written before
+  // it have the same number in every class) must agree with them.
+  std::optional<Eigen::VectorXd> listed;
+  if (root["class_components"])
+    listed = r.Vector(root["class_components"], "class_components", kPhaseCount);
+  for (int c = 0; c < kPhaseCount; ++c) {
+    const int k = models[c].emissions()[0].components();
+    if (listed && (*listed)(c) != k)
+      r.Fail("class_components", "entry " + std::to_string(c) + " does not match classes." +
+                                     std::string(PhaseName(static_cast<Phase>(c))) +
+                                     ".components = " + std::to_string(k));
+    o.class_components[c] = k == o.components ? 0 : k;
+  }
   o.covariance_type = models[0].emissions()[0].covariance_type();
   return SpottingModel(o, std::move(models));
 }

@@ -30,12 +30,18 @@ void SpottingOptions::Validate() const {
   POINTING_CHECK(window_s > 0 && std::isfinite(window_s), "SpottingOptions.window_s must be > 0");
   POINTING_CHECK(states >= 1, "SpottingOptions.states must be >= 1");
   POINTING_CHECK(components >= 1, "SpottingOptions.components must be >= 1");
+  for (int k : class_components)
+    POINTING_CHECK(k >= 0, "SpottingOptions.class_components must be >= 0 (0 = components)");
   POINTING_CHECK(covariance_floor > 0, "SpottingOptions.covariance_floor must be > 0");
   POINTING_CHECK(self_transition > 0 && self_transition < 1,
                  "SpottingOptions.self_transition must be in (0, 1)");
   POINTING_CHECK(max_iterations >= 0, "SpottingOptions.max_iterations must be >= 0");
   POINTING_CHECK(observed_hand || !observed_velocity,
                  "SpottingOptions.observed_velocity needs observed_hand");
+  POINTING_CHECK(observed_hand || !observed_extension,
+                 "SpottingOptions.observed_extension needs observed_hand");
+  POINTING_CHECK(observed_velocity || !observed_speed,
+                 "SpottingOptions.observed_speed needs observed_velocity");
   for (double p : log_prior)
     POINTING_CHECK(std::isfinite(p), "SpottingOptions.log_prior must be finite");
   for (int c = 0; c < kPhaseCount; ++c) {
@@ -202,7 +208,7 @@ SpottingModel::SpottingModel(const SpottingOptions& options, std::array<Hmm, kPh
   options_.Validate();
   for (const Hmm& m : models_)
     POINTING_CHECK(m.dim() == options_.feature_dim(),
-                   "spotting HMMs must have feature_dim() (6, 9 or 12) dimensions");
+                   "spotting HMMs must have feature_dim() (6 to 14) dimensions");
 }
 
 SpottingModel SpottingModel::Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
@@ -217,7 +223,7 @@ SpottingModel SpottingModel::Train(const std::array<std::vector<Sequence>, kPhas
     s.windows[c] = static_cast<int>(windows[c].size());
     LeftRightInitOptions init;
     init.states = options.states;
-    init.components = options.components;
+    init.components = options.components_of(static_cast<Phase>(c));
     init.covariance_type = options.covariance_type;
     init.self_transition = options.self_transition;
     init.covariance_floor = options.covariance_floor;
@@ -256,15 +262,20 @@ Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelih
 }
 
 FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim,
-                             int extra_velocity_dim)
+                             int extra_velocity_dim, bool extra_norm, bool extra_speed)
     : model_fps_(model_fps),
       window_frames_(window_frames),
       extra_dim_(extra_dim),
-      extra_velocity_dim_(extra_velocity_dim) {
+      extra_velocity_dim_(extra_velocity_dim),
+      extra_norm_(extra_norm),
+      extra_speed_(extra_speed) {
   POINTING_CHECK(model_fps > 0 && window_frames >= 1 && extra_dim >= 0 && extra_velocity_dim >= 0 &&
                      extra_velocity_dim <= extra_dim,
                  "FeatureWindow needs fps > 0, frames >= 1 and 0 <= extra_velocity_dim <= "
                  "extra_dim");
+  POINTING_CHECK(!extra_norm || extra_dim >= 3, "FeatureWindow: extra_norm needs extra_dim >= 3");
+  POINTING_CHECK(!extra_speed || extra_velocity_dim >= 3,
+                 "FeatureWindow: extra_speed needs extra_velocity_dim >= 3");
 }
 
 void FeatureWindow::Reset() { head_ = size_ = 0; }
@@ -320,14 +331,19 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
     }
   }
   Sequence& features = *out;
-  features.resize(6 + extra_dim_ + extra_velocity_dim_, n);
   const int v = extra_velocity_dim_;
+  const int base = 6 + extra_dim_ + v;
+  features.resize(base + (extra_norm_ ? 1 : 0) + (extra_speed_ ? 1 : 0), n);
   for (int i = 0; i < n; ++i) {
     features.block<3, 1>(0, i) = p.block<3, 1>(0, i + 1);
     features.block<3, 1>(3, i) = (p.block<3, 1>(0, i + 1) - p.block<3, 1>(0, i)) * model_fps_;
     if (extra_dim_ > 0) features.col(i).segment(6, extra_dim_) = p.col(i + 1).tail(extra_dim_);
     if (v > 0)
-      features.col(i).tail(v) = (p.col(i + 1).segment(3, v) - p.col(i).segment(3, v)) * model_fps_;
+      features.col(i).segment(6 + extra_dim_, v) =
+          (p.col(i + 1).segment(3, v) - p.col(i).segment(3, v)) * model_fps_;
+    int row = base;
+    if (extra_norm_) features(row++, i) = features.col(i).segment<3>(6).norm();
+    if (extra_speed_) features(row, i) = features.col(i).segment<3>(6 + extra_dim_).norm();
   }
   return true;
 }

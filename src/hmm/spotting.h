@@ -71,6 +71,13 @@ struct SpottingOptions {
   double window_s = 0.5;    ///< window length, seconds (paper: 5 frames at 10 frames/s)
   int states = 3;           ///< per HMM (paper: 3, left-right)
   int components = 2;       ///< Gaussians per state (paper: 2)
+  /// Gaussians per state of each class's HMM (index = Phase); 0 = `components` (the paper: 2 for
+  /// every class, 0, 0, 0 here). Non_gesture gathers rest and several idle actions (scratching the
+  /// head, waving, a hand on the chest, clasped hands), a multi-modal class. The three HMMs keep
+  /// `states` states. 8, 4, 2 was chosen on an inner leave-one-subject-out split of s01-s06 (the
+  /// best PRR among the variants that kept Move_To recall); with observed_speed, leave-one-subject-
+  /// out on the 12 subjects PRR 84.88 -> 86.61 %, Move_To recall 67.5 -> 69.7 % (docs/results.md).
+  std::array<int, kPhaseCount> class_components{8, 4, 2};
   CovarianceType covariance_type = CovarianceType::kFull;
   /// Covariance floor, m^2 for positions and (m/s)^2 for velocities (1e-4 = 1 cm, 1 cm/s).
   double covariance_floor = 1e-4;
@@ -87,12 +94,29 @@ struct SpottingOptions {
   /// Append the observed hand's velocity (3 rows, m/s) after it; needs observed_hand.
   /// Leave-one-subject-out on the seed-1 corpus: PRR 0.755 -> 0.807 (docs/results.md).
   bool observed_velocity = true;
+  /// Append the observed hand's distance from the shoulder |hand - shoulder| (1 row, metres):
+  /// a stretched arm against a hand held at the body. Needs observed_hand. Off: leave-one-subject-
+  /// out PRR 84.88 -> 84.73 % with it (docs/results.md).
+  bool observed_extension = false;
+  /// Append the observed hand's speed |v| (1 row, m/s, the norm of the observed velocity rows):
+  /// a Gaussian on the velocity cannot say "fast in any direction". Needs observed_velocity.
+  /// Leave-one-subject-out alone: PRR 84.88 -> 85.29 %, Move_To recall 67.5 -> 69.0 %.
+  bool observed_speed = true;
   /// kNetwork by default: PRR 0.747 -> 0.773 on the seed-1 corpus (docs/results.md).
   SpottingDecision decision = SpottingDecision::kNetwork;
   PhaseNetworkOptions network;  ///< used when decision == kNetwork
 
-  /// Rows of a feature column: 6, 9 with observed_hand, 12 with observed_velocity too.
-  int feature_dim() const { return 6 + (observed_hand ? 3 : 0) + (observed_velocity ? 3 : 0); }
+  /// Rows of a feature column: 6, 9 with observed_hand, 12 with observed_velocity too, plus one
+  /// row each for observed_extension and observed_speed.
+  int feature_dim() const {
+    return 6 + (observed_hand ? 3 : 0) + (observed_velocity ? 3 : 0) +
+           (observed_extension ? 1 : 0) + (observed_speed ? 1 : 0);
+  }
+  /// Gaussians per state of class `c`'s HMM: class_components[c], or `components` when 0.
+  int components_of(Phase c) const {
+    const int k = class_components[static_cast<int>(c)];
+    return k > 0 ? k : components;
+  }
   /// Window length in model frames: round(window_s * model_fps), at least 2.
   int window_frames() const;
   /// @throws std::invalid_argument naming the first bad field.
@@ -193,15 +217,18 @@ class PhaseFilter {
 class FeatureWindow {
  public:
   /// `extra_dim` interpolated rows follow the 6 position/velocity rows, then the velocities
-  /// (per second) of the first `extra_velocity_dim` of them.
-  FeatureWindow(double model_fps, int window_frames, int extra_dim = 0, int extra_velocity_dim = 0);
+  /// (per second) of the first `extra_velocity_dim` of them; with `extra_norm` the norm of the
+  /// first 3 extra rows (needs extra_dim >= 3), with `extra_speed` the norm of the first 3 extra
+  /// velocity rows (needs extra_velocity_dim >= 3), one row each.
+  FeatureWindow(double model_fps, int window_frames, int extra_dim = 0, int extra_velocity_dim = 0,
+                bool extra_norm = false, bool extra_speed = false);
   void Reset();
   /// Appends one stage-1 position (arm frame, metres) and the extra rows. Times must increase; a
   /// time that does not (a repeated frame) and non-finite values are ignored.
   void Push(double time_s, const Eigen::Vector3d& position_arm,
             const Eigen::Ref<const Eigen::VectorXd>& extra = Eigen::VectorXd());
-  /// (6 + extra_dim + extra_velocity_dim) x window_frames features, or nullopt while the history is
-  /// too short.
+  /// (6 + extra_dim + extra_velocity_dim + extra_norm + extra_speed) x window_frames features, or
+  /// nullopt while the history is too short.
   std::optional<Sequence> Window() const;
   /// The same into `features` (resized only when its shape differs: allocation-free online);
   /// false, `features` untouched, while the history is too short.
@@ -219,6 +246,8 @@ class FeatureWindow {
   int window_frames_;
   int extra_dim_;
   int extra_velocity_dim_;
+  bool extra_norm_;
+  bool extra_speed_;
   // The history, a ring of size_ samples from head_: grows to its steady size once, then Push
   // allocates nothing.
   std::vector<Sample> ring_;

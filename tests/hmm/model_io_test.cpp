@@ -114,16 +114,17 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   for (int j = 0; j < 101; ++j)
     EXPECT_DOUBLE_EQ(h2.hmm().emissions()[j].LogDensity(o), h.hmm().emissions()[j].LogDensity(o));
 
-  const auto windows = RandomWindows(12, 5);
-  SpottingOptions so;  // 12 features: the observed hand and its velocity
+  const auto windows = RandomWindows(13, 5);
+  SpottingOptions so;  // 13 features: the observed hand, its velocity and its speed
   so.log_prior = {-0.5, -1.5, -1.0};
   so.max_iterations = 3;
   const SpottingModel s = SpottingModel::Train(windows, so);
   SaveSpottingModel(dir_ / kSpottingFile, s);
   const SpottingModel s2 = LoadSpottingModel(dir_ / kSpottingFile);
   EXPECT_EQ(s2.options().window_frames(), 5);
-  EXPECT_EQ(s2.options().feature_dim(), 12);
+  EXPECT_EQ(s2.options().feature_dim(), 13);
   EXPECT_TRUE(s2.options().observed_velocity);
+  EXPECT_TRUE(s2.options().observed_speed);
   EXPECT_EQ(s2.options().log_prior, so.log_prior);
   const auto a = s.LogLikelihoods(windows[1][0]);
   const auto b = s2.LogLikelihoods(windows[1][0]);
@@ -170,6 +171,7 @@ TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {
   const auto windows = RandomWindows(9, 7);
   SpottingOptions so;
   so.observed_velocity = false;
+  so.observed_speed = false;
   so.max_iterations = 2;
   SaveSpottingModel(dir_ / "nine.yml", SpottingModel::Train(windows, so));
   std::string text = ReadTextFile(dir_ / "nine.yml");
@@ -189,6 +191,85 @@ TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {
   } catch (const FileError& e) {
     EXPECT_EQ(e.where(), "observed_velocity");
   }
+}
+
+// Per-class Gaussians and the extension and speed rows round-trip; each class keeps its own
+// number of components, and a class_components list that disagrees with a class is refused by key.
+TEST_F(ModelIo, SpottingClassComponentsAndExtraRowsRoundTrip) {
+  const auto windows = RandomWindows(14, 11);
+  SpottingOptions so;
+  so.observed_extension = true;
+  so.observed_speed = true;
+  so.class_components = {4, 0, 3};
+  so.max_iterations = 2;
+  ASSERT_EQ(so.feature_dim(), 14);
+  const SpottingModel s = SpottingModel::Train(windows, so);
+  EXPECT_EQ(s.models()[0].emissions()[0].components(), 4);
+  EXPECT_EQ(s.models()[1].emissions()[0].components(), 2);
+  EXPECT_EQ(s.models()[2].emissions()[0].components(), 3);
+  SaveSpottingModel(dir_ / "k.yml", s);
+  const std::string text = ReadTextFile(dir_ / "k.yml");
+  EXPECT_NE(text.find("class_components: [4, 2, 3]\n"), std::string::npos) << text.substr(0, 600);
+  EXPECT_NE(text.find("hand_extension_m, hand_speed_mps]"), std::string::npos);
+  const SpottingModel s2 = LoadSpottingModel(dir_ / "k.yml");
+  EXPECT_TRUE(s2.options().observed_extension);
+  EXPECT_TRUE(s2.options().observed_speed);
+  EXPECT_EQ(s2.options().feature_dim(), 14);
+  for (Phase c : {Phase::kNonGesture, Phase::kMoveTo, Phase::kPointTo})
+    EXPECT_EQ(s2.options().components_of(c), so.components_of(c));
+  const auto a = s.LogLikelihoods(windows[0][3]);
+  const auto b = s2.LogLikelihoods(windows[0][3]);
+  for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
+
+  WriteFileAtomically(dir_ / "bad.yml",
+                      Replace(text, "class_components: [4, 2, 3]", "class_components: [4, 2, 2]"));
+  try {
+    LoadSpottingModel(dir_ / "bad.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "class_components");
+  }
+  WriteFileAtomically(dir_ / "bad2.yml",
+                      Replace(text, "observed_velocity: true", "observed_velocity: false"));
+  EXPECT_THROW(LoadSpottingModel(dir_ / "bad2.yml"), FileError);  // speed without velocity
+}
+
+// Files written before class_components, observed_extension and observed_speed existed (the
+// models shipped up to the sixth session) load as the 12-feature model with 2 Gaussians in every
+// class, and score windows as before.
+TEST_F(ModelIo, SpottingFileWithoutTheSeventhSessionKeysIsTheOldModel) {
+  const auto windows = RandomWindows(12, 13);
+  SpottingOptions so;  // the sixth session's defaults
+  so.observed_speed = false;
+  so.class_components = {0, 0, 0};
+  so.max_iterations = 2;
+  const SpottingModel s = SpottingModel::Train(windows, so);
+  SaveSpottingModel(dir_ / "new.yml", s);
+  std::string text = ReadTextFile(dir_ / "new.yml");
+  for (const char* key :
+       {"observed_extension: false\n", "observed_speed: false\n", "class_components: [2, 2, 2]\n"})
+    text = Replace(text, key, "");
+  WriteFileAtomically(dir_ / "old.yml", text);
+  const SpottingModel old = LoadSpottingModel(dir_ / "old.yml");
+  EXPECT_FALSE(old.options().observed_extension);
+  EXPECT_FALSE(old.options().observed_speed);
+  EXPECT_EQ(old.options().feature_dim(), 12);
+  EXPECT_EQ(old.options().class_components, (std::array<int, kPhaseCount>{0, 0, 0}));
+  EXPECT_EQ(old.options().components_of(Phase::kNonGesture), 2);
+  const auto a = s.LogLikelihoods(windows[2][1]);
+  const auto b = old.LogLikelihoods(windows[2][1]);
+  for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
+}
+
+// The shipped models/spotting.yml (written before the seventh session's keys) still loads.
+TEST_F(ModelIo, ShippedSpottingModelLoads) {
+  const fs::path shipped = fs::path(POINTING_SOURCE_DIR) / "models" / kSpottingFile;
+  if (!fs::exists(shipped)) GTEST_SKIP() << shipped;
+  const SpottingModel m = LoadSpottingModel(shipped);
+  EXPECT_GE(m.options().feature_dim(), 12);
+  for (Phase c : {Phase::kNonGesture, Phase::kMoveTo, Phase::kPointTo})
+    EXPECT_EQ(m.options().components_of(c),
+              m.models()[static_cast<int>(c)].emissions()[0].components());
 }
 
 }  // namespace

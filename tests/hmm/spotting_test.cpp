@@ -61,8 +61,60 @@ TEST(FeatureWindow, ExtraVelocityRowsAreTheFiniteDifferenceOfTheExtraRows) {
   EXPECT_THROW(FeatureWindow(10.0, 5, 2, 3), std::invalid_argument);
 }
 
+// The extension and speed rows are the norms of the observed hand (rows 6-8) and of its velocity
+// (rows 9-11) in each column, after the 12 rows that stay as they were.
+TEST(FeatureWindow, NormRowsAreTheObservedHandsExtensionAndSpeed) {
+  const auto other = [](double t) { return Eigen::Vector3d(0.3 + 0.1 * t, -0.4 * t, 0.2); };
+  FeatureWindow twelve(10.0, 5, 3, 3);
+  FeatureWindow fourteen(10.0, 5, 3, 3, true, true);
+  FeatureWindow extension_only(10.0, 5, 3, 3, true, false);
+  for (int i = 0; i <= 30; ++i) {
+    const double t = i / 30.0;
+    twelve.Push(t, Path(t), other(t));
+    fourteen.Push(t, Path(t), other(t));
+    extension_only.Push(t, Path(t), other(t));
+  }
+  const auto a = twelve.Window();
+  const auto b = fourteen.Window();
+  const auto e = extension_only.Window();
+  ASSERT_TRUE(a && b && e);
+  ASSERT_EQ(b->rows(), 14);
+  ASSERT_EQ(e->rows(), 13);
+  EXPECT_EQ(b->topRows(12), *a);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR((*b)(12, i), a->col(i).segment<3>(6).norm(), 1e-12);
+    EXPECT_NEAR((*b)(13, i), a->col(i).segment<3>(9).norm(), 1e-12);
+    EXPECT_NEAR((*e)(12, i), (*b)(12, i), 1e-12);
+    // |(0.1, -0.4, 0)| m/s, a straight line at constant speed.
+    EXPECT_NEAR((*b)(13, i), std::hypot(0.1, 0.4), 1e-9);
+  }
+  EXPECT_THROW(FeatureWindow(10.0, 5, 2, 2, true, false), std::invalid_argument);
+  EXPECT_THROW(FeatureWindow(10.0, 5, 3, 0, false, true), std::invalid_argument);
+}
+
+TEST(SpottingOptions, ExtraRowsAndClassComponents) {
+  SpottingOptions o;
+  o.observed_speed = false;
+  o.observed_extension = true;
+  EXPECT_EQ(o.feature_dim(), 13);
+  o.observed_speed = true;
+  EXPECT_EQ(o.feature_dim(), 14);
+  EXPECT_NO_THROW(o.Validate());
+  o.observed_velocity = false;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);  // speed needs the velocity rows
+  o = SpottingOptions{};
+  o.class_components = {5, 0, 1};
+  EXPECT_EQ(o.components_of(Phase::kNonGesture), 5);
+  EXPECT_EQ(o.components_of(Phase::kMoveTo), o.components);
+  EXPECT_EQ(o.components_of(Phase::kPointTo), 1);
+  o.class_components[1] = -1;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
 TEST(SpottingOptions, ObservedVelocityNeedsTheObservedHand) {
   SpottingOptions o;
+  EXPECT_EQ(o.feature_dim(), 13);
+  o.observed_speed = false;
   EXPECT_EQ(o.feature_dim(), 12);
   o.observed_velocity = false;
   EXPECT_EQ(o.feature_dim(), 9);
@@ -76,6 +128,7 @@ TEST(SpottingModel, LogPriorShiftsTheDecision) {
   SpottingOptions o;
   o.observed_hand = false;
   o.observed_velocity = false;
+  o.observed_speed = false;
   std::array<Hmm, kPhaseCount> models;
   for (int c = 0; c < 3; ++c)
     models[c] = Hmm(Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Ones(1, 1),
@@ -135,6 +188,7 @@ TEST(SpottingModel, ClassifiesSeparableWindowsAndExposesThreeLikelihoods) {
   SpottingOptions o;
   o.observed_hand = false;  // the paper's 6 features
   o.observed_velocity = false;
+  o.observed_speed = false;
   const SpottingModel m = SpottingModel::Train(train, o, &s);
   for (int c = 0; c < 3; ++c) {
     EXPECT_EQ(s.windows[c], 80);
@@ -178,6 +232,7 @@ SpottingModel SeparableModel(SpottingDecision decision) {
   SpottingOptions o;
   o.observed_hand = false;
   o.observed_velocity = false;
+  o.observed_speed = false;
   o.decision = decision;
   o.network.emission_weight = 1.0;
   return SpottingModel::Train(train, o);

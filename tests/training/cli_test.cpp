@@ -70,7 +70,12 @@ TEST_F(TrainCli, DecisionNetworkAndPosteriorInputAreWritten) {
 
 TEST_F(TrainCli, FeatureSetsAreWritten) {
   ASSERT_EQ(Train(""), 0) << Stderr();
-  EXPECT_EQ(Written().feature_dim(), 12);
+  EXPECT_EQ(Written().feature_dim(), 13);  // the observed hand's speed since the seventh session
+  EXPECT_TRUE(Written().observed_speed);
+  ASSERT_EQ(Train("--features observed_velocity --observed-extension"), 0) << Stderr();
+  EXPECT_FALSE(Written().observed_speed);
+  EXPECT_TRUE(Written().observed_extension);
+  EXPECT_EQ(Written().feature_dim(), 13);
   ASSERT_EQ(Train("--features observed_hand"), 0) << Stderr();
   EXPECT_TRUE(Written().observed_hand);
   EXPECT_FALSE(Written().observed_velocity);
@@ -78,11 +83,23 @@ TEST_F(TrainCli, FeatureSetsAreWritten) {
   EXPECT_EQ(Written().feature_dim(), 6);
 }
 
+TEST_F(TrainCli, ClassComponentsAreWritten) {
+  ASSERT_EQ(Train("--class-components 3,0,1"), 0) << Stderr();
+  const hmm::SpottingOptions o = Written();
+  EXPECT_EQ(o.components_of(hmm::Phase::kNonGesture), 3);
+  EXPECT_EQ(o.components_of(hmm::Phase::kMoveTo), hmm::SpottingOptions{}.components);
+  EXPECT_EQ(o.components_of(hmm::Phase::kPointTo), 1);
+}
+
 TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
   EXPECT_EQ(Train("--features all"), 2);
   EXPECT_EQ(Stderr(),
-            "pointing-train: --features must be paper, observed_hand or observed_velocity, not "
-            "'all' (see --help)\n");
+            "pointing-train: --features must be paper, observed_hand, observed_velocity or "
+            "observed_speed, not 'all' (see --help)\n");
+  EXPECT_EQ(Train("--class-components 4,2"), 2);
+  EXPECT_EQ(Stderr(),
+            "pointing-train: --class-components must be three integers >= 0 such as 4,2,2, not "
+            "'4,2' (see --help)\n");
   EXPECT_EQ(Train("--decision vote"), 2);
   EXPECT_EQ(Stderr(),
             "pointing-train: --decision must be window or network, not 'vote' (see --help)\n");

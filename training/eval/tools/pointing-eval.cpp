@@ -22,7 +22,7 @@ namespace {
 
 int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-eval"));
-  std::string data, report, models, default_estimator;
+  std::string data, report, models, default_estimator, class_components, features;
   pointing::eval::EvalOptions options;
   bool no_plots = false, quiet = false;
   po::options_description desc(
@@ -39,6 +39,28 @@ int Run(int argc, char** argv) {
       "decision-lag-s",
       po::value(&options.cascade.decision_lag_s)->default_value(options.cascade.decision_lag_s),
       "phase decided this long after the frame it is about (fixed-lag smoothing), seconds")(
+      "class-components", po::value(&class_components),
+      "cross-validation: stage-2 Gaussians per state of non_gesture,move_to,point_to, e.g. 4,2,2 "
+      "(as pointing-train --class-components)")(
+      "observed-extension", po::bool_switch(&options.training.spotting.observed_extension),
+      "cross-validation: stage-2 feature |observed hand - shoulder| (pointing-train's flag)")(
+      "features",
+      po::value(&features)->default_value(
+          pointing::training::FeatureSetName(options.training.spotting)),
+      "cross-validation: stage-2 features paper|observed_hand|observed_velocity|observed_speed "
+      "(pointing-train's flag)")(
+      "window-s",
+      po::value(&options.training.spotting.window_s)
+          ->default_value(options.training.spotting.window_s),
+      "cross-validation: stage-2 window length, seconds (pointing-train's flag)")(
+      "emission-weight",
+      po::value(&options.training.spotting.network.emission_weight)
+          ->default_value(options.training.spotting.network.emission_weight),
+      "cross-validation: network decision's emission weight (pointing-train's flag)")(
+      "max-windows",
+      po::value(&options.training.max_windows_per_class)
+          ->default_value(options.training.max_windows_per_class),
+      "cross-validation: stage-2 training windows per class at most (pointing-train's flag)")(
       "oracle-hand", po::bool_switch(&options.oracle_hand),
       "diagnostic: non-HMM estimators use the labelled hand, not the cascade's choice")(
       "python", po::value<std::string>(),
@@ -57,6 +79,19 @@ int Run(int argc, char** argv) {
   }
   if (quiet) spdlog::set_level(spdlog::level::warn);
   options.default_estimator = default_estimator;
+  if (!pointing::training::SetFeatureSet(features, &options.training.spotting)) {
+    std::cerr << "pointing-eval: --features must be paper, observed_hand, observed_velocity or "
+                 "observed_speed\n";
+    return 2;
+  }
+  if (!class_components.empty()) {
+    const auto k = pointing::training::ParseClassComponents(class_components);
+    if (!k) {
+      std::cerr << "pointing-eval: --class-components must be three integers >= 0 such as 4,2,2\n";
+      return 2;
+    }
+    options.training.spotting.class_components = *k;
+  }
   std::string why;
   if (!options.IsValid(&why)) {
     std::cerr << "pointing-eval: " << why << "\n";
