@@ -72,12 +72,12 @@ struct SpottingOptions {
   int states = 3;           ///< per HMM (paper: 3, left-right)
   int components = 2;       ///< Gaussians per state (paper: 2)
   /// Gaussians per state of each class's HMM (index = Phase); 0 = `components` (the paper: 2 for
-  /// every class, 0, 0, 0 here). Non_gesture gathers rest and several idle actions (scratching the
-  /// head, waving, a hand on the chest, clasped hands), a multi-modal class. The three HMMs keep
-  /// `states` states. 8, 4, 2 was chosen on an inner leave-one-subject-out split of s01-s06 (the
-  /// best PRR among the variants that kept Move_To recall); with observed_speed, leave-one-subject-
-  /// out on the 12 subjects PRR 84.88 -> 86.61 %, Move_To recall 67.5 -> 69.7 % (docs/results.md).
-  std::array<int, kPhaseCount> class_components{8, 4, 2};
+  /// every class). Non_gesture gathers rest and several idle actions (scratching the head,
+  /// waving, a hand on the chest, clasped hands), a multi-modal class. The three HMMs keep
+  /// `states` states. 8, 4, 2 (chosen on an inner leave-one-subject-out split of s01-s06) gives
+  /// leave-one-subject-out PRR 85.29 -> 86.61 %, Move_To recall 69.0 -> 69.7 %, but the spotting
+  /// decision ~2.3x slower, beyond its 10 us budget (docs/results.md), so the default stays 2.
+  std::array<int, kPhaseCount> class_components{0, 0, 0};
   CovarianceType covariance_type = CovarianceType::kFull;
   /// Covariance floor, m^2 for positions and (m/s)^2 for velocities (1e-4 = 1 cm, 1 cm/s).
   double covariance_floor = 1e-4;
