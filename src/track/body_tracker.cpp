@@ -165,6 +165,9 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
                  "HandRedetectionOptions::ambiguity_distance_m must be finite");
   POINTING_CHECK(options.redetection.front_of_face_m > 0.0,
                  "HandRedetectionOptions::front_of_face_m must be > 0");
+  POINTING_CHECK(options.similarity.raised_confidence_factor > 0.0 &&
+                     options.similarity.raised_confidence_factor <= 1.0,
+                 "SimilarityOptions::raised_confidence_factor must be in (0, 1]");
   POINTING_CHECK(options.redetection.confirm_frames >= 0,
                  "redetection.confirm_frames must be >= 0");
   impl_ = std::make_unique<Impl>(camera, options);
@@ -348,6 +351,14 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   }
 
   const auto& lo = options_.likelihood;
+  // The confidence a part needs (SimilarityOptions): a hand well in front of the tracked face is
+  // told from the body and the background by its depth, and needs less skin colour.
+  const auto MinConfidence = [&](int index, const Eigen::Vector3d& p) {
+    const auto& so = options_.similarity;
+    const bool raised = index != kHead && m.parts[kHead].tracked &&
+                        m.parts[kHead].estimate.z() - p.z() >= options_.redetection.front_of_face_m;
+    return raised ? so.min_confidence * so.raised_confidence_factor : so.min_confidence;
+  };
   const auto init_part = [&](int index, const Eigen::Vector3d& p, bool depth_measured) {
     Part& part = m.parts[index];
     // Motion prior of a re-detected hand: from its track when it was lost a moment ago, else the
@@ -468,11 +479,26 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     // Position of a blob along the person's left (> 0: their left side), metres.
     const Eigen::Vector3d person_left = PersonLeft(face, m.face_velocity_mps, ro, faces_camera);
     const auto side = [&](const detect::HandBlob& b) { return person_left.dot(b.p_camera - face); };
+    // A raised hand: a blob well in front of the face, whose other hand is tracked resting on its
+    // own side away from it, is the lost hand whatever its side (pointing across the body) or
+    // memory (a hand raised in 2-3 frames leaves its memory at the hanging position).
+    const auto raised = [&](int i, const detect::HandBlob& b) {
+      if (!ro.raised_hand_any_side || m.hands_ambiguous || !b.depth_measured ||
+          face.z() - b.p_camera.z() < ro.front_of_face_m)
+        return false;
+      const Part& o = m.parts[i == kLeft ? kRight : kLeft];
+      if (!o.tracked || o.failing > 0 || (b.p_camera - o.estimate).norm() < ro.ambiguity_distance_m)
+        return false;
+      const double other_own = (i == kLeft ? -1.0 : 1.0) * person_left.dot(o.estimate - face);
+      return other_own >= ro.min_side_m && face.z() - o.estimate.z() < ro.front_of_face_m;
+    };
     // Score of blob b for hand i: area x continuity; 0 outside the hand's own reach.
     const auto score = [&](int i, const detect::HandBlob& b) {
       if ((b.p_camera - shoulder[i]).norm() > ro.max_reach_m) return 0.0;
       double s = b.area_px;
-      if (remembers(i)) {
+      if (raised(i, b)) {
+        s *= ro.own_side_prior;
+      } else if (remembers(i)) {
         const Part& p = m.parts[i];
         const int k = p.frames_since_good;
         // The filters' motion mixture: the hand went on moving or stopped where it was.
@@ -500,7 +526,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       part.filter.Initialize(b.p_camera, 0.0, 0.0);
       Observe(camera_, lo, *m.skin, input.left, &m.depth, &part);
       const double likelihood = Likelihood(camera_, lo, part, b.p_camera, true);
-      if (likelihood < options_.similarity.min_confidence) {
+      // A raised hand's blob needs the lower bar of a raised hand; any other, min_confidence.
+      const double bar =
+          raised(i, b) ? MinConfidence(i, b.p_camera) : options_.similarity.min_confidence;
+      if (likelihood < bar) {
         spdlog::debug("frame {}: hand {} rejects blob ({:.2f} {:.2f} {:.2f}), likelihood {:.3f}",
                       input.frame, i, b.p_camera.x(), b.p_camera.y(), b.p_camera.z(), likelihood);
         ++summary_.rejected_detections;
@@ -749,7 +778,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       part.previous_fill = fill;
       part.previous_histogram = histogram;
       part.has_previous = true;
-      const bool failing = similarity < so.min_similarity || part.confidence < so.min_confidence;
+      const bool failing = similarity < so.min_similarity ||
+                           part.confidence < MinConfidence(active[k], part.estimate);
       part.failing = failing ? part.failing + 1 : 0;
       spdlog::debug(
           "frame {}: part {} at ({:.2f} {:.2f} {:.2f}) confidence {:.2f} similarity {:.2f}",
@@ -884,7 +914,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   const auto fill_state = [&](int index, PartState* out) {
     const Part& part = m.parts[index];
     if (!part.tracked || (index != kHead && m.hands_ambiguous) ||
-        (!part.detected_now && part.confidence < options_.similarity.min_confidence) ||
+        (!part.detected_now && part.confidence < MinConfidence(index, part.estimate)) ||
         (index != kHead && part.frames_tracked < options_.redetection.confirm_frames)) {
       return;
     }

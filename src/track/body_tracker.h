@@ -73,6 +73,11 @@ struct SimilarityOptions {
   double min_similarity = 0.35;
   /// A part whose likelihood at the estimate is below this is lost too.
   double min_confidence = 0.12;
+  /// A hand at least HandRedetectionOptions::front_of_face_m nearer the camera than the tracked
+  /// face needs only min_confidence x this (its depth already tells it from the body and the
+  /// background): raised hands score 0.09-0.12 at their blob centres on the JPEG sample at
+  /// 320x240, as its hanging hands and the floor between the legs do. 1 = the same bar.
+  double raised_confidence_factor = 0.5;
   /// Consecutive failing frames before the part is given up and re-detected.
   int failure_frames = 2;
 };
@@ -138,6 +143,11 @@ struct HandRedetectionOptions {
   /// A hand this much nearer the camera than the face is raised or crossed, not resting, metres
   /// (resting hands -0.12-0.09 m on rendered 320x240 takes, p5-p95; crossed arms ~0.2 m).
   double front_of_face_m = 0.15;
+  /// A lost hand takes a blob front_of_face_m or more in front of the face whatever its side
+  /// (pointing across the body) or memory (a hand raised in 2-3 frames leaves its memory where it
+  /// hung) when the other hand is tracked resting on its own side, at least ambiguity_distance_m
+  /// from the blob (then the blob cannot be the other hand). false = the paper's side rule only.
+  bool raised_hand_any_side = true;
   /// A face lost less than person_memory_frames ago is re-detected only in person candidates
   /// within person_gate_m + frames x person_gate_growth_m of where it was (horizontal distance
   /// from the candidate's box and depth difference), metres; a person who walked out of the view
