@@ -220,6 +220,26 @@ Eigen::Vector3d PersonLeft(const Eigen::Vector3d& face, const Eigen::Vector3d& v
   return faces_camera ? left : Eigen::Vector3d(-left);
 }
 
+/// A hand lost at most memory_frames ago still remembers where it was.
+bool Remembers(const Part& p, const HandRedetectionOptions& o) {
+  return p.has_memory && p.frames_since_good <= o.memory_frames;
+}
+
+/// p is at least front_of_face_m nearer the camera than the face: a raised or crossed hand.
+bool InFrontOfFace(const Eigen::Vector3d& face, const Eigen::Vector3d& p,
+                   const HandRedetectionOptions& o) {
+  return face.z() - p.z() >= o.front_of_face_m;
+}
+
+/// +1 (-1): the hand is tracked, not failing, resting (not in front of the face) at least
+/// min_side_m on the person's left (right) of the face's vertical line; 0 otherwise.
+int RestSide(const Part& p, const Eigen::Vector3d& face, const Eigen::Vector3d& person_left,
+             const HandRedetectionOptions& o) {
+  if (!p.tracked || p.failing > 0 || InFrontOfFace(face, p.estimate, o)) return 0;
+  const double along = person_left.dot(p.estimate - face);
+  return along >= o.min_side_m ? 1 : (along <= -o.min_side_m ? -1 : 0);
+}
+
 /// Window of a part at p_camera, pixels.
 cv::Rect WindowOf(const detect::StereoCamera& camera, const Eigen::Vector3d& p, double radius_m) {
   const Eigen::Vector2d uv = camera.Project(p);
@@ -356,7 +376,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   const auto MinConfidence = [&](int index, const Eigen::Vector3d& p) {
     const auto& so = options_.similarity;
     const bool raised = index != kHead && m.parts[kHead].tracked &&
-                        m.parts[kHead].estimate.z() - p.z() >= options_.redetection.front_of_face_m;
+                        InFrontOfFace(m.parts[kHead].estimate, p, options_.redetection);
     return raised ? so.min_confidence * so.raised_confidence_factor : so.min_confidence;
   };
   const auto init_part = [&](int index, const Eigen::Vector3d& p, bool depth_measured) {
@@ -472,10 +492,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     });
     if (blobs.empty()) return;
     const bool left_lost = !m.parts[kLeft].tracked, right_lost = !m.parts[kRight].tracked;
-    const auto remembers = [&](int i) {
-      const Part& p = m.parts[i];
-      return p.has_memory && p.frames_since_good <= ro.memory_frames;
-    };
+    const auto remembers = [&](int i) { return Remembers(m.parts[i], ro); };
     // Position of a blob along the person's left (> 0: their left side), metres.
     const Eigen::Vector3d person_left = PersonLeft(face, m.face_velocity_mps, ro, faces_camera);
     const auto side = [&](const detect::HandBlob& b) { return person_left.dot(b.p_camera - face); };
@@ -484,13 +501,11 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     // memory (a hand raised in 2-3 frames leaves its memory at the hanging position).
     const auto raised = [&](int i, const detect::HandBlob& b) {
       if (!ro.raised_hand_any_side || m.hands_ambiguous || !b.depth_measured ||
-          face.z() - b.p_camera.z() < ro.front_of_face_m)
+          !InFrontOfFace(face, b.p_camera, ro))
         return false;
       const Part& o = m.parts[i == kLeft ? kRight : kLeft];
-      if (!o.tracked || o.failing > 0 || (b.p_camera - o.estimate).norm() < ro.ambiguity_distance_m)
-        return false;
-      const double other_own = (i == kLeft ? -1.0 : 1.0) * person_left.dot(o.estimate - face);
-      return other_own >= ro.min_side_m && face.z() - o.estimate.z() < ro.front_of_face_m;
+      if (!o.tracked || (b.p_camera - o.estimate).norm() < ro.ambiguity_distance_m) return false;
+      return RestSide(o, face, person_left, ro) == (i == kLeft ? -1 : 1);
     };
     // Score of blob b for hand i: area x continuity; 0 outside the hand's own reach.
     const auto score = [&](int i, const detect::HandBlob& b) {
@@ -844,8 +859,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         // Both hands lost within memory_frames of each other (fast moves, such as arms crossing at
         // 10 frames/s, lose both): which blob is which is a guess, wherever they were.
         const auto lost_recently = [&](const Part& p) {
-          return !p.tracked && p.has_memory &&
-                 p.frames_since_good <= options_.redetection.memory_frames;
+          return !p.tracked && Remembers(p, options_.redetection);
         };
         near =
             near || (lost_now[kLeft] && lost_recently(r)) || (lost_now[kRight] && lost_recently(l));
@@ -886,16 +900,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Eigen::Vector3d& face = m.parts[kHead].estimate;
     const Eigen::Vector3d person_left =
         PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
-    // +1 on the person's left, -1 on the right, 0 not resting on a side.
-    const auto rest_side = [&](const Part& p) {
-      if (!p.tracked || p.failing > 0 || face.z() - p.estimate.z() >= ro.front_of_face_m) return 0;
-      const double along = person_left.dot(p.estimate - face);
-      return along >= ro.min_side_m ? 1 : (along <= -ro.min_side_m ? -1 : 0);
-    };
-    const auto forgotten = [&](const Part& p) {
-      return !p.tracked && (!p.has_memory || p.frames_since_good > ro.memory_frames);
-    };
-    const int l = rest_side(m.parts[kLeft]), r = rest_side(m.parts[kRight]);
+    const auto forgotten = [&](const Part& p) { return !p.tracked && !Remembers(p, ro); };
+    const int l = RestSide(m.parts[kLeft], face, person_left, ro);
+    const int r = RestSide(m.parts[kRight], face, person_left, ro);
     const bool resolved = (l != 0 && r != 0 && l != r) || (l != 0 && forgotten(m.parts[kRight])) ||
                           (r != 0 && forgotten(m.parts[kLeft]));
     if (resolved) {
