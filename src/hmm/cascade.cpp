@@ -18,6 +18,12 @@ std::shared_ptr<const HemisphereModel> RequireModel(std::shared_ptr<const Hemisp
   return m;
 }
 
+/// The feature window stage 2 is scored on, shaped by the features its options ask for.
+FeatureWindow WindowFor(const SpottingOptions& o) {
+  return FeatureWindow(o.model_fps, o.window_frames(), o.observed_hand ? 3 : 0,
+                       o.observed_velocity ? 3 : 0, o.observed_extension, o.observed_speed);
+}
+
 }  // namespace
 
 Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
@@ -28,12 +34,7 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
       options_(options),
       body_(options.body),
       filter_(stage1_.get()),
-      window_(stage2_ ? stage2_->options().model_fps : window.model_fps,
-              stage2_ ? stage2_->options().window_frames() : window.window_frames(),
-              (stage2_ ? stage2_->options() : window).observed_hand ? 3 : 0,
-              (stage2_ ? stage2_->options() : window).observed_velocity ? 3 : 0,
-              (stage2_ ? stage2_->options() : window).observed_extension,
-              (stage2_ ? stage2_->options() : window).observed_speed),
+      window_(WindowFor(stage2_ ? stage2_->options() : window)),
       window_options_(stage2_ ? stage2_->options() : window) {
   window_options_.Validate();
   POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");
