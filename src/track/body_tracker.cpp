@@ -511,9 +511,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const auto score = [&](int i, const detect::HandBlob& b) {
       if ((b.p_camera - shoulder[i]).norm() > ro.max_reach_m) return 0.0;
       double s = b.area_px;
-      if (raised(i, b)) {
-        s *= ro.own_side_prior;
-      } else if (remembers(i)) {
+      if (raised(i, b)) return s * ro.own_side_prior;
+      if (remembers(i)) {
         const Part& p = m.parts[i];
         const int k = p.frames_since_good;
         // The filters' motion mixture: the hand went on moving or stopped where it was.
@@ -521,17 +520,18 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         const double d2 = std::min((b.p_camera - moved).squaredNorm(),
                                    (b.p_camera - p.good_estimate).squaredNorm());
         const double sigma = ro.continuity_sigma_m + k * ro.continuity_growth_m;
-        s *= std::exp(-d2 / (2.0 * sigma * sigma));
-      } else {
-        // No memory: the paper's side rule as a prior, so that a blob near the other hand's
-        // memory goes to that hand.
-        // Near the face's vertical line (the floor seen between the legs, hands together in
-        // front) the side is a guess: such a blob is not taken without memory.
-        const double own = i == kLeft ? side(b) : -side(b);
-        s *= own >= ro.min_side_m ? ro.own_side_prior
-                                  : (own <= -ro.min_side_m ? ro.other_side_prior : 0.0);
+        // Inside the gate the memory decides; beyond it the memory says nothing about the blob.
+        const double gate = ro.memory_gate_sigmas * sigma;
+        if (ro.memory_gate_sigmas <= 0.0 || d2 <= gate * gate)
+          return s * std::exp(-d2 / (2.0 * sigma * sigma));
       }
-      return s;
+      // No memory (or the blob beyond its gate): the paper's side rule as a prior, so that a
+      // blob near the other hand's memory goes to that hand.
+      // Near the face's vertical line (the floor seen between the legs, hands together in
+      // front) the side is a guess: such a blob is not taken without memory.
+      const double own = i == kLeft ? side(b) : -side(b);
+      return s * (own >= ro.min_side_m ? ro.own_side_prior
+                                       : (own <= -ro.min_side_m ? ro.other_side_prior : 0.0));
     };
     // A blob whose centre scores below min_confidence (little skin there, or depth off) is no
     // hand: the part stays lost and keeps its memory.

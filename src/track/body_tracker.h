@@ -116,6 +116,10 @@ struct HandRedetectionOptions {
   /// k * continuity_growth_m; metres.
   double continuity_sigma_m = 0.15;
   double continuity_growth_m = 0.05;
+  /// Gate of the continuity test, in s: a blob further than this from the prediction is scored
+  /// as if the hand had no memory (the side rule below), so a lost hand does not jump to any
+  /// skin blob of the person (3 s: ~97 % of a 3D Gaussian's mass); <= 0 = no gate.
+  double memory_gate_sigmas = 3.0;
   /// A hand lost longer than this has no memory left: the paper's rule (largest blobs, left or
   /// right by their side of the face), frames.
   int memory_frames = 10;
