@@ -162,9 +162,10 @@ std::string ToYaml(const RecognizerOptions& o) {
 }
 
 RecognizerOptions ToolRecognizerOptions(const std::string& config_file,
-                                        const std::string& estimator) {
-  RecognizerOptions options;
-  if (!config_file.empty()) options = LoadRecognizerOptions(config_file);
+                                        const std::string& estimator,
+                                        const RecognizerOptions& base) {
+  RecognizerOptions options = base;
+  if (!config_file.empty()) options = LoadRecognizerOptions(config_file, base);
   if (!estimator.empty()) options.estimator = estimator;
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);

@@ -28,12 +28,13 @@ RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
                                         const RecognizerOptions& base = {},
                                         const ConfigReadOptions& read = {});
 
-/// What a tool runs with: `config_file` read over the defaults (none if empty), then
-/// `estimator` over that (kept if empty): the tools' --config and --estimator.
+/// What a tool runs with: `config_file` read over the tool's defaults `base` (none if empty),
+/// then `estimator` over that (kept if empty): the tools' --config and --estimator.
 /// @throws pointing::FileError for a bad file, std::invalid_argument for options that fail
 /// IsValid (e.g. an unknown estimator).
 RecognizerOptions ToolRecognizerOptions(const std::string& config_file,
-                                        const std::string& estimator);
+                                        const std::string& estimator,
+                                        const RecognizerOptions& base = {});
 
 /// The options as YAML in the layout above (what `--print-config` shows).
 std::string ToYaml(const RecognizerOptions& options);

@@ -19,6 +19,12 @@ PhaseEstimate LabelPhaseProvider::Step(const dataset::TrackRow& row) {
   return e;
 }
 
+RecognizerOptions OnboardRecognizerOptions() {
+  RecognizerOptions options;
+  options.estimator = "projection";
+  return options;
+}
+
 bool RecognizerOptions::IsValid(std::string* why) const {
   auto known = [](const std::string& name) {
     for (auto n : direction::EstimatorNames())

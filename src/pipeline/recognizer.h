@@ -67,8 +67,9 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
 
 struct RecognizerOptions {
   /// Direction estimator (direction/estimators.h names). Default `hmm_posterior`: the lowest
-  /// direction error of the six in the leave-one-subject-out evaluation (docs/results.md) and on
-  /// rendered takes (docs/direction.md); `hmm` is the paper's eq. 3.
+  /// direction error and the highest target-selection rate of the six in the leave-one-subject-out
+  /// evaluation on track-level rows (docs/results.md); `hmm` is the paper's eq. 3. The onboard
+  /// process starts from OnboardRecognizerOptions instead.
   std::string estimator = "hmm_posterior";
   /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
   std::string fallback_estimator = "head_hand";
@@ -78,6 +79,12 @@ struct RecognizerOptions {
 
   bool IsValid(std::string* why = nullptr) const;
 };
+
+/// The defaults of `pointing-robot`, which always feeds the cascade from the image tracker: the
+/// recognizer's with estimator `projection`, the best of the six on the tracker's own rows
+/// (rendered takes of the 12 simulated subjects through pointing-robot: target-selection rate,
+/// guidance and cursor error; docs/direction.md "Default estimator").
+RecognizerOptions OnboardRecognizerOptions();
 
 /// Everything about one processed frame.
 struct RecognizedFrame {

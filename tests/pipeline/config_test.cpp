@@ -63,6 +63,21 @@ TEST_F(ConfigFile, ToolOptionsTakeTheFileThenTheEstimator) {
   EXPECT_THROW(ToolRecognizerOptions("/nonexistent/config.yml", ""), FileError);
 }
 
+// pointing-robot's defaults: a config file without `estimator` keeps the onboard one.
+TEST_F(ConfigFile, OnboardDefaultsUnderTheFileAndTheEstimator) {
+  const RecognizerOptions onboard = OnboardRecognizerOptions();
+  EXPECT_EQ(onboard.estimator, "projection");
+  EXPECT_TRUE(onboard.IsValid());
+  EXPECT_EQ(ToYaml(ToolRecognizerOptions("", "", onboard)), ToYaml(onboard));
+  const std::string file = Write("task: {angular_tolerance_deg: 3}\n").string();
+  const RecognizerOptions from_file = ToolRecognizerOptions(file, "", onboard);
+  EXPECT_EQ(from_file.estimator, "projection");
+  EXPECT_DOUBLE_EQ(from_file.task.angular_tolerance_deg, 3.0);
+  EXPECT_EQ(ToolRecognizerOptions(file, "hmm", onboard).estimator, "hmm");
+  EXPECT_EQ(ToolRecognizerOptions(Write("estimator: head_hand\n").string(), "", onboard).estimator,
+            "head_hand");
+}
+
 void ExpectKeyError(const std::filesystem::path& path, const std::string& key,
                     const ConfigReadOptions& read = {}) {
   try {

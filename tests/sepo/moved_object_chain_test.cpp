@@ -40,7 +40,7 @@ TEST(SepoMovedObjectChain, OnboardChainConfirmsTracksAndLosesTheCarriedObject) {
       scene,
       std::make_unique<pipeline::CascadePhaseProvider>(
           std::filesystem::path(POINTING_SOURCE_DIR) / "models", scene, cascade_options),
-      pipeline::ToolRecognizerOptions("", ""));
+      pipeline::ToolRecognizerOptions("", "", pipeline::OnboardRecognizerOptions()));
   SepoInterface sepo(StereoGeometry{moved.camera.focal_px, moved.camera.cx_px, moved.camera.cy_px,
                                     moved.camera.baseline_m});
 

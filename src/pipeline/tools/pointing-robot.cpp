@@ -159,7 +159,8 @@ int Run(int argc, char** argv) {
      "models folder (hemisphere.yml, spotting.yml)")
     ("scene", po::value<std::string>(), "scene.yml (default: the recording's)")
     ("config", po::value<std::string>(), "YAML onto the recognizer options (see --print-config)")
-    ("estimator", po::value<std::string>(), "direction estimator (overrides the config)")
+    ("estimator", po::value<std::string>(),
+     "direction estimator (overrides the config; default projection, docs/direction.md)")
     ("events", po::value<std::string>()->default_value("stdout"), "stdout | FILE | udp://HOST:PORT")
     ("frames", po::value<std::int64_t>()->default_value(0), "stop after N frames (0: all)")
     ("realtime", po::value<int>()->default_value(0),
@@ -188,7 +189,8 @@ int Run(int argc, char** argv) {
 
   const pipeline::RecognizerOptions options = pipeline::ToolRecognizerOptions(
       vm.count("config") ? vm["config"].as<std::string>() : "",
-      vm.count("estimator") ? vm["estimator"].as<std::string>() : "");
+      vm.count("estimator") ? vm["estimator"].as<std::string>() : "",
+      pipeline::OnboardRecognizerOptions());
   if (vm.count("print-config")) {
     std::cout << pipeline::ToYaml(options);
     return 0;
