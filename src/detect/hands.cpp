@@ -54,6 +54,29 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
       }
       cv::dilate(allowed_, allowed_, dilate_kernel_);
     }
+    if (options_.front_of_person_m > 0.0 && depth != nullptr) {
+      // Depth of the skin outside the component (its bounding box), in the range the blobs are
+      // measured in.
+      cv::bitwise_not(allowed_, outside_);
+      cv::bitwise_and(outside_, mask_, outside_);
+      const cv::Rect skin_outside = cv::boundingRect(outside_);
+      const cv::Rect zr =
+          skin_outside.empty()
+              ? cv::Rect()
+              : depth->Roi(skin_outside + mask_rect_.tl(),
+                           depth_hint_m - options_.max_depth_offset_m,
+                           depth_hint_m + options_.background_search_m, &front_depth_);
+      const float front_z = static_cast<float>(depth_hint_m - options_.front_of_person_m);
+      for (int r = 0; r < zr.height; ++r) {
+        const float* zp = front_depth_.ptr<float>(r);
+        const auto* op =
+            outside_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
+        auto* ap = allowed_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
+        for (int c = 0; c < zr.width; ++c) {
+          if (op[c] && std::isfinite(zp[c]) && zp[c] > 0.0f && zp[c] < front_z) ap[c] = 255;
+        }
+      }
+    }
     cv::bitwise_and(mask_, allowed_, mask_);
   }
   for (const auto& e : exclude) {

@@ -25,6 +25,10 @@ struct HandDetectorOptions {
   /// Only pixels within this distance of the person's depth component are searched (a hand
   /// without measured depth may lie just outside it), metres at the person's depth.
   double mask_dilation_m = 0.0;
+  /// Skin pixels outside that component are searched too where their measured depth is at least
+  /// this much nearer than the person's (a raised or stretched hand whose thin arm has no depth
+  /// in the coarse component), metres; <= 0 = off.
+  double front_of_person_m = 0.15;
   /// Side of the square opening kernel, pixels at 640x480 (scaled with the image width).
   int opening_px = 3;
   /// Blobs smaller than this frontal area are dropped, m^2 (a hand is ~0.008 m^2 seen from the
@@ -106,7 +110,7 @@ class HandDetector {
 
  private:
   HandDetectorOptions options_;
-  cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
+  cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_, outside_, front_depth_;
   cv::Mat open_kernel_, dilate_kernel_;  ///< structuring elements, rebuilt when their size changes
   cv::Rect mask_rect_;
   std::vector<HandBlob> blobs_;           ///< capacity kMaxBlobs
