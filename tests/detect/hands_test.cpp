@@ -1,5 +1,7 @@
 #include "detect/hands.h"
 
+#include "detect/depth.h"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -73,6 +75,35 @@ TEST(HandDetector, NoSkinNoHands) {
   const HandDetection hands = detector.Detect(grey, *model, s.person, s.face, Camera640(), nullptr);
   EXPECT_EQ(hands.blobs, 0);
   EXPECT_FALSE(hands.left || hands.right);
+}
+
+// The person's depth component covers the torso only (a stretched arm has no coarse depth):
+// skin outside it is a hand only where its own depth is front_of_person_m nearer than the person.
+TEST(HandDetector, SkinOutsideThePersonMaskCountsOnlyInFrontOfThePerson) {
+  Scene s = MakeScene({250, 300}, {390, 280});
+  s.person.mask.setTo(0);
+  // The torso's component: the box minus its outer 40-px columns, where the hands are.
+  s.person.mask(cv::Rect(40, 0, s.person.box.width - 80, s.person.box.height)).setTo(255);
+  cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(2500));
+  cv::circle(depth_mm, {250, 300}, 20, cv::Scalar(2000), cv::FILLED);  // 0.5 m in front
+  const auto model = SkinModel::FromFace(s.image, s.face);
+  ASSERT_TRUE(model.has_value());
+  DepthProvider depth(Camera640());
+  depth.SetDepthImage(depth_mm);
+
+  HandDetector detector;  // front_of_person_m = 0.15 by default
+  const HandDetection hands =
+      detector.Detect(s.image, *model, s.person, s.face, Camera640(), &depth);
+  EXPECT_EQ(hands.blobs, 1);  // the hand at the person's depth outside the mask is not searched
+  ASSERT_TRUE(hands.right.has_value());
+  EXPECT_NEAR(hands.right->centre_px.x, 250, 1.0);
+  EXPECT_TRUE(hands.right->depth_measured);
+  EXPECT_NEAR(hands.right->p_camera.z(), 2.0, 1e-3);
+
+  HandDetectorOptions off;
+  off.front_of_person_m = 0.0;
+  HandDetector mask_only(off);
+  EXPECT_EQ(mask_only.Detect(s.image, *model, s.person, s.face, Camera640(), &depth).blobs, 0);
 }
 
 }  // namespace
