@@ -21,6 +21,66 @@ cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCame
          cv::Rect(0, 0, camera.width, camera.height);
 }
 
+void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
+                                DepthProvider* depth) {
+  // Hand-sized skin components outside the person's component (allowed_), opened like the
+  // blobs, above the floor band, each measured on its own box in the range the blobs are
+  // measured in: small depth windows, and larger skin-coloured background is no hand anyway.
+  cv::bitwise_not(allowed_, outside_);
+  cv::bitwise_and(outside_, mask_, outside_);
+  const int k =
+      std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
+  if (k > 1) {
+    if (open_kernel_.cols != k) {
+      open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
+    }
+    cv::morphologyEx(outside_, outside_, cv::MORPH_OPEN, open_kernel_);
+  }
+  const int n = cv::connectedComponentsWithStats(outside_, outside_labels_, outside_stats_,
+                                                 outside_centroids_, 8, CV_32S);
+  const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);
+  const double min_area = options_.min_blob_area_m2 * px_per_m * px_per_m;
+  const double max_area = options_.max_front_blob_area_m2 * px_per_m * px_per_m;
+  const Eigen::Vector3d floor_normal = options_.floor_normal.normalized();
+  const float front_z = static_cast<float>(depth_hint_m - options_.front_of_person_m);
+  for (int i = 1; i < n; ++i) {
+    const int area = outside_stats_.at<int>(i, cv::CC_STAT_AREA);
+    if (area < min_area || area > max_area) continue;
+    if (options_.remove_floor) {
+      const Eigen::Vector3d p =
+          camera.Backproject(outside_centroids_.at<double>(i, 0) + mask_rect_.x,
+                             outside_centroids_.at<double>(i, 1) + mask_rect_.y, depth_hint_m);
+      if (floor_normal.dot(p - options_.floor_point) < options_.floor_margin_m) continue;
+    }
+    const cv::Rect box(outside_stats_.at<int>(i, cv::CC_STAT_LEFT),
+                       outside_stats_.at<int>(i, cv::CC_STAT_TOP),
+                       outside_stats_.at<int>(i, cv::CC_STAT_WIDTH),
+                       outside_stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+    cv::Mat z;
+    const cv::Rect zr =
+        depth->Roi(box + mask_rect_.tl(), depth_hint_m - options_.max_depth_offset_m,
+                   depth_hint_m + options_.background_search_m, &z);
+    values_.clear();
+    for (int r = 0; r < zr.height; ++r) {
+      const float* zp = z.ptr<float>(r);
+      const int* lp = outside_labels_.ptr<int>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
+      for (int c = 0; c < zr.width; ++c) {
+        if (lp[c] == i && std::isfinite(zp[c])) values_.push_back(zp[c]);
+      }
+    }
+    if (values_.size() < std::max<std::size_t>(5, static_cast<std::size_t>(area / 10))) continue;
+    std::nth_element(values_.begin(), values_.begin() + values_.size() / 2, values_.end());
+    if (values_[values_.size() / 2] >= front_z) continue;
+    for (int r = box.y; r < box.br().y; ++r) {
+      const int* lp = outside_labels_.ptr<int>(r);
+      auto* ap = allowed_.ptr<std::uint8_t>(r);
+      for (int c = box.x; c < box.br().x; ++c) {
+        if (lp[c] == i) ap[c] = 255;
+      }
+    }
+  }
+}
+
 const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinModel& skin,
                                                  const PersonRegion& person,
                                                  std::span<const cv::Rect> exclude,
@@ -54,29 +114,8 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
       }
       cv::dilate(allowed_, allowed_, dilate_kernel_);
     }
-    if (options_.front_of_person_m > 0.0 && depth != nullptr) {
-      // Depth of the skin outside the component (its bounding box), in the range the blobs are
-      // measured in.
-      cv::bitwise_not(allowed_, outside_);
-      cv::bitwise_and(outside_, mask_, outside_);
-      const cv::Rect skin_outside = cv::boundingRect(outside_);
-      const cv::Rect zr =
-          skin_outside.empty()
-              ? cv::Rect()
-              : depth->Roi(skin_outside + mask_rect_.tl(),
-                           depth_hint_m - options_.max_depth_offset_m,
-                           depth_hint_m + options_.background_search_m, &front_depth_);
-      const float front_z = static_cast<float>(depth_hint_m - options_.front_of_person_m);
-      for (int r = 0; r < zr.height; ++r) {
-        const float* zp = front_depth_.ptr<float>(r);
-        const auto* op =
-            outside_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
-        auto* ap = allowed_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
-        for (int c = 0; c < zr.width; ++c) {
-          if (op[c] && std::isfinite(zp[c]) && zp[c] > 0.0f && zp[c] < front_z) ap[c] = 255;
-        }
-      }
-    }
+    if (options_.front_of_person_m > 0.0 && depth != nullptr)
+      AllowInFront(camera, depth_hint_m, depth);
     cv::bitwise_and(mask_, allowed_, mask_);
   }
   for (const auto& e : exclude) {

@@ -29,6 +29,9 @@ struct HandDetectorOptions {
   /// this much nearer than the person's (a raised or stretched hand whose thin arm has no depth
   /// in the coarse component), metres; <= 0 = off.
   double front_of_person_m = 0.15;
+  /// ... when such a component is hand-sized: at most this frontal area, m^2 (a hand ~0.008, a
+  /// hand with its forearm ~0.02; a larger one is skin-coloured background, and is not measured).
+  double max_front_blob_area_m2 = 0.03;
   /// Side of the square opening kernel, pixels at 640x480 (scaled with the image width).
   int opening_px = 3;
   /// Blobs smaller than this frontal area are dropped, m^2 (a hand is ~0.008 m^2 seen from the
@@ -91,7 +94,8 @@ class HandDetector {
   static constexpr std::size_t kMaxBlobs = 4;
 
   /// The largest kMaxBlobs skin blobs in the search region of `person` (its box widened,
-  /// restricted to its dilated mask when it has one), except inside the rectangles `exclude` and
+  /// restricted to its dilated mask when it has one, plus hand-sized skin well in front of the
+  /// person outside it), except inside the rectangles `exclude` and
   /// the ellipses inscribed in `exclude_ellipses`, largest first (equal areas: first in scan
   /// order), each placed in 3D using depths near the person's; those whose depth is too far from
   /// the person's are dropped. The detector's storage, valid until the next call (no allocation
@@ -110,7 +114,12 @@ class HandDetector {
 
  private:
   HandDetectorOptions options_;
-  cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_, outside_, front_depth_;
+  /// Marks in allowed_ the hand-sized skin components outside it that lie front_of_person_m or
+  /// more in front of the person (HandDetectorOptions::front_of_person_m).
+  void AllowInFront(const StereoCamera& camera, double depth_hint_m, DepthProvider* depth);
+
+  cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
+  cv::Mat outside_, outside_labels_, outside_stats_, outside_centroids_;  ///< AllowInFront's
   cv::Mat open_kernel_, dilate_kernel_;  ///< structuring elements, rebuilt when their size changes
   cv::Rect mask_rect_;
   std::vector<HandBlob> blobs_;           ///< capacity kMaxBlobs
