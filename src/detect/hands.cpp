@@ -21,6 +21,17 @@ cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCame
          cv::Rect(0, 0, camera.width, camera.height);
 }
 
+int HandDetector::OpeningPx(const StereoCamera& camera) const {
+  return std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
+}
+
+void HandDetector::Open(int k, cv::Mat* mask) {
+  if (k <= 1) return;
+  if (open_kernel_.cols != k)
+    open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
+  cv::morphologyEx(*mask, *mask, cv::MORPH_OPEN, open_kernel_);
+}
+
 void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
                                 DepthProvider* depth) {
   // Hand-sized skin components outside the person's component (allowed_), opened like the
@@ -28,14 +39,7 @@ void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
   // measured in: small depth windows, and larger skin-coloured background is no hand anyway.
   cv::bitwise_not(allowed_, outside_);
   cv::bitwise_and(outside_, mask_, outside_);
-  const int k =
-      std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
-  if (k > 1) {
-    if (open_kernel_.cols != k) {
-      open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
-    }
-    cv::morphologyEx(outside_, outside_, cv::MORPH_OPEN, open_kernel_);
-  }
+  Open(OpeningPx(camera), &outside_);
   const int n = cv::connectedComponentsWithStats(outside_, outside_labels_, outside_stats_,
                                                  outside_centroids_, 8, CV_32S);
   const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);
@@ -149,14 +153,8 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
           ? (static_cast<int>(std::lround(options_.median_px * camera.width / 640.0)) | 1)
           : 0;
   if (median >= 3) cv::medianBlur(mask_, mask_, median);
-  const int k =
-      std::max(1, static_cast<int>(std::lround(options_.opening_px * camera.width / 640.0)));
-  if (k > 1) {
-    if (open_kernel_.cols != k) {
-      open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
-    }
-    cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, open_kernel_);
-  }
+  const int k = OpeningPx(camera);
+  Open(k, &mask_);
   // Excluded ellipses (the tracked face): a skin blob is the face's own and goes whole when it
   // lies wholly inside the ellipse's box enlarged by owned_blob_scale, or when it has pixels
   // inside the ellipse and is no larger than the ellipse (the face beside a lagging estimate);

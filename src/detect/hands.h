@@ -117,6 +117,10 @@ class HandDetector {
   /// Marks in allowed_ the hand-sized skin components outside it that lie front_of_person_m or
   /// more in front of the person (HandDetectorOptions::front_of_person_m).
   void AllowInFront(const StereoCamera& camera, double depth_hint_m, DepthProvider* depth);
+  /// Side of the opening kernel at this camera's width (opening_px at 640x480), pixels.
+  int OpeningPx(const StereoCamera& camera) const;
+  /// Opens a binary mask in place with a k x k square (k <= 1: unchanged).
+  void Open(int k, cv::Mat* mask);
 
   cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
   cv::Mat outside_, outside_labels_, outside_stats_, outside_centroids_;  ///< AllowInFront's
