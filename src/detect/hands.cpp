@@ -12,6 +12,9 @@ HandDetector::HandDetector(const HandDetectorOptions& options) : options_(option
   POINTING_CHECK(options.opening_px >= 1, "HandDetectorOptions::opening_px must be >= 1");
   POINTING_CHECK(options.min_blob_area_m2 > 0.0,
                  "HandDetectorOptions::min_blob_area_m2 must be > 0");
+  POINTING_CHECK(
+      options.front_of_person_m <= 0.0 || options.max_front_blob_area_m2 > options.min_blob_area_m2,
+      "HandDetectorOptions::max_front_blob_area_m2 must exceed min_blob_area_m2");
 }
 
 cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCamera& camera) const {

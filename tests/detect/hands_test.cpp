@@ -100,6 +100,9 @@ TEST(HandDetector, SkinOutsideThePersonMaskCountsOnlyInFrontOfThePerson) {
   EXPECT_TRUE(hands.right->depth_measured);
   EXPECT_NEAR(hands.right->p_camera.z(), 2.0, 1e-3);
 
+  HandDetectorOptions too_small;
+  too_small.max_front_blob_area_m2 = too_small.min_blob_area_m2;
+  EXPECT_THROW(HandDetector{too_small}, std::invalid_argument);
   HandDetectorOptions off;
   off.front_of_person_m = 0.0;
   HandDetector mask_only(off);
