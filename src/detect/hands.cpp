@@ -35,6 +35,41 @@ void HandDetector::Open(int k, cv::Mat* mask) {
   cv::morphologyEx(*mask, *mask, cv::MORPH_OPEN, open_kernel_);
 }
 
+double HandDetector::AreaPx(double area_m2, const StereoCamera& camera, double depth_m) {
+  const double px_per_m = camera.focal_px / std::max(0.3, depth_m);
+  return area_m2 * px_per_m * px_per_m;
+}
+
+double HandDetector::HeightAboveFloor(const StereoCamera& camera, double u, double v,
+                                      double depth_m) const {
+  return options_.floor_normal.normalized().dot(camera.Backproject(u, v, depth_m) -
+                                                options_.floor_point);
+}
+
+template <typename Keep>
+std::optional<float> HandDetector::MedianDepth(const cv::Rect& box, int area_px,
+                                               double depth_hint_m, DepthProvider* depth,
+                                               Keep keep) {
+  cv::Mat z;
+  // Searched well beyond the person so that a skin-coloured background shows its own depth
+  // (and is rejected) instead of a forced match inside the person's range.
+  const cv::Rect zr = depth->Roi(box, depth_hint_m - options_.max_depth_offset_m,
+                                 depth_hint_m + options_.background_search_m, &z);
+  values_.clear();
+  for (int r = 0; r < zr.height; ++r) {
+    const float* zp = z.ptr<float>(r);
+    for (int c = 0; c < zr.width; ++c) {
+      if (keep(zr.y + r - mask_rect_.y, zr.x + c - mask_rect_.x) && std::isfinite(zp[c]))
+        values_.push_back(zp[c]);
+    }
+  }
+  // Enough measured pixels (a tenth of the blob) -> its own depth.
+  if (values_.size() < std::max<std::size_t>(5, static_cast<std::size_t>(area_px / 10)))
+    return std::nullopt;
+  std::nth_element(values_.begin(), values_.begin() + values_.size() / 2, values_.end());
+  return values_[values_.size() / 2];
+}
+
 void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
                                 DepthProvider* depth) {
   // Hand-sized skin components outside the person's component (allowed_), opened like the
@@ -45,39 +80,26 @@ void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
   Open(OpeningPx(camera), &outside_);
   const int n = cv::connectedComponentsWithStats(outside_, outside_labels_, outside_stats_,
                                                  outside_centroids_, 8, CV_32S);
-  const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);
-  const double min_area = options_.min_blob_area_m2 * px_per_m * px_per_m;
-  const double max_area = options_.max_front_blob_area_m2 * px_per_m * px_per_m;
-  const Eigen::Vector3d floor_normal = options_.floor_normal.normalized();
+  const double min_area = AreaPx(options_.min_blob_area_m2, camera, depth_hint_m);
+  const double max_area = AreaPx(options_.max_front_blob_area_m2, camera, depth_hint_m);
   const float front_z = static_cast<float>(depth_hint_m - options_.front_of_person_m);
   for (int i = 1; i < n; ++i) {
     const int area = outside_stats_.at<int>(i, cv::CC_STAT_AREA);
     if (area < min_area || area > max_area) continue;
-    if (options_.remove_floor) {
-      const Eigen::Vector3d p =
-          camera.Backproject(outside_centroids_.at<double>(i, 0) + mask_rect_.x,
-                             outside_centroids_.at<double>(i, 1) + mask_rect_.y, depth_hint_m);
-      if (floor_normal.dot(p - options_.floor_point) < options_.floor_margin_m) continue;
+    if (options_.remove_floor &&
+        HeightAboveFloor(camera, outside_centroids_.at<double>(i, 0) + mask_rect_.x,
+                         outside_centroids_.at<double>(i, 1) + mask_rect_.y,
+                         depth_hint_m) < options_.floor_margin_m) {
+      continue;
     }
     const cv::Rect box(outside_stats_.at<int>(i, cv::CC_STAT_LEFT),
                        outside_stats_.at<int>(i, cv::CC_STAT_TOP),
                        outside_stats_.at<int>(i, cv::CC_STAT_WIDTH),
                        outside_stats_.at<int>(i, cv::CC_STAT_HEIGHT));
-    cv::Mat z;
-    const cv::Rect zr =
-        depth->Roi(box + mask_rect_.tl(), depth_hint_m - options_.max_depth_offset_m,
-                   depth_hint_m + options_.background_search_m, &z);
-    values_.clear();
-    for (int r = 0; r < zr.height; ++r) {
-      const float* zp = z.ptr<float>(r);
-      const int* lp = outside_labels_.ptr<int>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
-      for (int c = 0; c < zr.width; ++c) {
-        if (lp[c] == i && std::isfinite(zp[c])) values_.push_back(zp[c]);
-      }
-    }
-    if (values_.size() < std::max<std::size_t>(5, static_cast<std::size_t>(area / 10))) continue;
-    std::nth_element(values_.begin(), values_.begin() + values_.size() / 2, values_.end());
-    if (values_[values_.size() / 2] >= front_z) continue;
+    const std::optional<float> z =
+        MedianDepth(box + mask_rect_.tl(), area, depth_hint_m, depth,
+                    [&](int r, int c) { return outside_labels_.at<int>(r, c) == i; });
+    if (!z || *z >= front_z) continue;
     for (int r = box.y; r < box.br().y; ++r) {
       const int* lp = outside_labels_.ptr<int>(r);
       auto* ap = allowed_.ptr<std::uint8_t>(r);
@@ -134,12 +156,11 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
   int cut_row = mask_rect_.height;
   probe_skin_.assign(static_cast<std::size_t>(mask_rect_.width), 0);
   if (options_.remove_floor) {
-    const Eigen::Vector3d n = options_.floor_normal.normalized();
     bool probed = false;
     for (int r = 0; r < mask_rect_.height; ++r) {
       const double v = mask_rect_.y + r;
       const double u = mask_rect_.x + 0.5 * mask_rect_.width;
-      const double height_m = n.dot(camera.Backproject(u, v, depth_hint_m) - options_.floor_point);
+      const double height_m = HeightAboveFloor(camera, u, v, depth_hint_m);
       if (height_m >= options_.floor_margin_m) continue;
       cut_row = std::min(cut_row, r);
       if (!probed && options_.floor_probe_m > 0.0 &&
@@ -211,8 +232,7 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
     }
   }
   const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
-  const double px_per_m = camera.focal_px / std::max(0.3, depth_hint_m);
-  const double min_area = options_.min_blob_area_m2 * px_per_m * px_per_m;
+  const double min_area = AreaPx(options_.min_blob_area_m2, camera, depth_hint_m);
   // The kMaxBlobs largest, kept sorted (a blob displaces only a strictly smaller one).
   for (int i = 1; i < n; ++i) {
     const int area = stats_.at<int>(i, cv::CC_STAT_AREA);
@@ -247,24 +267,12 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
   std::size_t kept = 0;
   for (auto& blob : blobs) {
     if (depth != nullptr) {
-      cv::Mat z;
-      // Searched well beyond the person so that a skin-coloured background shows its own depth
-      // (and is rejected) instead of a forced match inside the person's range.
-      const cv::Rect zr = depth->Roi(blob.box, depth_hint_m - options_.max_depth_offset_m,
-                                     depth_hint_m + options_.background_search_m, &z);
-      values_.clear();
-      for (int r = 0; r < zr.height; ++r) {
-        const float* zp = z.ptr<float>(r);
-        const int* lp = labels_.ptr<int>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
-        const auto* mp = mask_.ptr<std::uint8_t>(zr.y + r - mask_rect_.y) + (zr.x - mask_rect_.x);
-        for (int c = 0; c < zr.width; ++c) {
-          if (mp[c] && lp[c] > 0 && std::isfinite(zp[c])) values_.push_back(zp[c]);
-        }
-      }
-      // Enough measured pixels (a tenth of the blob) -> the blob's own depth.
-      if (values_.size() >= std::max<std::size_t>(5, static_cast<std::size_t>(blob.area_px / 10))) {
-        std::nth_element(values_.begin(), values_.begin() + values_.size() / 2, values_.end());
-        blob.depth_m = values_[values_.size() / 2];
+      const std::optional<float> z =
+          MedianDepth(blob.box, blob.area_px, depth_hint_m, depth, [&](int r, int c) {
+            return mask_.at<std::uint8_t>(r, c) != 0 && labels_.at<int>(r, c) > 0;
+          });
+      if (z) {
+        blob.depth_m = *z;
         blob.depth_measured = true;
       }
     }

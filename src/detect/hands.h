@@ -121,6 +121,16 @@ class HandDetector {
   int OpeningPx(const StereoCamera& camera) const;
   /// Opens a binary mask in place with a k x k square (k <= 1: unchanged).
   void Open(int k, cv::Mat* mask);
+  /// Pixels of a frontal area at depth_m, pixels^2.
+  static double AreaPx(double area_m2, const StereoCamera& camera, double depth_m);
+  /// Height above the floor plane of pixel (u, v) placed at depth_m, metres.
+  double HeightAboveFloor(const StereoCamera& camera, double u, double v, double depth_m) const;
+  /// Median measured depth (the blobs' range around depth_hint_m) of the pixels of `box` (image
+  /// pixels) for which keep(row, column) holds, both in mask_rect_ coordinates; nullopt when
+  /// fewer than max(5, area_px / 10) are measured.
+  template <typename Keep>
+  std::optional<float> MedianDepth(const cv::Rect& box, int area_px, double depth_hint_m,
+                                   DepthProvider* depth, Keep keep);
 
   cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
   cv::Mat outside_, outside_labels_, outside_stats_, outside_centroids_;  ///< AllowInFront's
