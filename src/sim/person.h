@@ -86,6 +86,9 @@ struct BodyPose {
   Eigen::Vector3d head_radii;  ///< ellipsoid semi-axes along head right, up, forward
   Eigen::Vector3d face;        ///< centre of the visible face surface (format's "head")
   Eigen::Vector3d eye;         ///< midpoint between the eyes
+  /// The eye point large gestures aim from (the eyes as if the head faced the body's forward;
+  /// sim/script.cpp puts the fingertip on the biased line from here to the target).
+  Eigen::Vector3d aim_eye;
   Eigen::Vector3d neck, chest, pelvis;
   ArmPose left, right;
   Eigen::Vector3d left_hip, right_hip, left_knee, right_knee, left_ankle, right_ankle;

@@ -388,10 +388,14 @@ class ScriptBuilder {
   double yaw_ = 0;
 };
 
-std::string MarkerId(const MarkerSpec& m) {
+// markers_test has one marker per direction: its small gestures (20 deg steps) point at the
+// large gestures' markers (10 deg steps), as the paper's test markers are one set.
+std::string MarkerId(const MarkerSpec& m, Session session) {
   char id[40];
-  std::snprintf(id, sizeof(id), "marker_%s_h%03d_v%03d",
-                m.scale == dataset::Scale::kLarge ? "large" : "small",
+  const char* set = session == Session::kMarkersTest    ? "test"
+                    : m.scale == dataset::Scale::kLarge ? "large"
+                                                        : "small";
+  std::snprintf(id, sizeof(id), "marker_%s_h%03d_v%03d", set,
                 static_cast<int>(std::lround(m.h_deg)), static_cast<int>(std::lround(m.v_deg)));
   return id;
 }
@@ -472,7 +476,7 @@ TakeScript MakeMarkerTake(const World& world, const Subject& subject, Session se
         g.hand == dataset::Hand::kLeft ? torso.left_shoulder : torso.right_shoulder;
     const Eigen::Vector3d dir = torso.R_body * HemisphereDirection(m.h_deg, m.v_deg);
     g.target_start = g.target_end = world.room.Intersect(shoulder, dir);
-    g.target_id = MarkerId(m);
+    g.target_id = MarkerId(m, session);
     if (script.scene.Find(g.target_id) == nullptr) {
       dataset::SceneObject marker;
       marker.id = g.target_id;
@@ -798,6 +802,7 @@ BodyPose EvaluatePose(const TakeScript& script, double t) {
   pose.face = pose.head_center +
               pose.R_head * Eigen::Vector3d(0, -0.02 * scale, pose.head_radii.z() * 0.97);
   pose.eye = pose.head_center + pose.R_head * Eigen::Vector3d(0, 0.01 * scale, 0.08 * scale);
+  pose.aim_eye = EyeOf(torso);
   pose.left = EvaluateArm(script, torso, kLeft, t, body);
   pose.right = EvaluateArm(script, torso, kRight, t, body);
   // Legs: hips, knees and ankles; a pendulum gait while walking.

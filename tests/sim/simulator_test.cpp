@@ -241,6 +241,29 @@ TEST(Markers, ThePapersProtocol) {
   EXPECT_TRUE(HemisphereDirection(45, 180).isApprox(Eigen::Vector3d(0, 1, 0), 1e-12));  // up
 }
 
+// A target the resolver cannot tell from another one (the same box under two ids) could never
+// be selected: every marker of a take is one object in one place.
+TEST(Markers, EachPlaceIsOneObject) {
+  SimulatorOptions o = SmallOptions();
+  o.cascade_takes = 0;
+  const Simulator sim(o);
+  int sessions = 0;
+  for (const TakeScript& script : sim.Scripts()) {
+    ++sessions;
+    const auto& objects = script.scene.objects;
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      for (std::size_t j = i + 1; j < objects.size(); ++j)
+        EXPECT_GT((objects[i].center - objects[j].center).norm(), 1e-3)
+            << script.subject.id << "/" << script.name << ": " << objects[i].id << " and "
+            << objects[j].id;
+    std::set<std::string> targets;
+    for (const GestureSpec& g : script.gestures) targets.insert(g.target_id);
+    for (const std::string& id : targets)
+      EXPECT_NE(script.scene.Find(id), nullptr) << script.name << ": " << id;
+  }
+  EXPECT_EQ(sessions, 2 * 3);  // two people, three marker sessions
+}
+
 TEST(World, CameraAndRoom) {
   const StereoCameraModel cam = StereoCameraModel::FromString("320x240");
   EXPECT_EQ(cam.focal_px, 400.0);

@@ -4,8 +4,10 @@
 //                [--resolution 320x240|640x480] [--takes N] [--joints] [--check]
 //                [--scenario crossing|leave_view|two_people|no_person|face_covered|depth_missing]
 //   pointing-sim --check-only DATASET
+//   pointing-sim --ceiling [generation options]   (no --out needed)
 //
-// stdout: one JSON object {"summary": {...}, "check": {...}, "check_truth": {...}}.
+// stdout: one JSON object {"summary": {...}, "check": {...}, "check_truth": {...}}, or
+// {"ceiling": {...}} (sim/ceiling.h).
 // stderr: logs. Exit code 2 on bad options or unwritable output.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -16,6 +18,7 @@
 
 #include "common/cli.h"
 #include "dataset/io.h"
+#include "sim/ceiling.h"
 #include "sim/check.h"
 #include "sim/sepo_scenes.h"
 #include "sim/simulator.h"
@@ -30,7 +33,7 @@ int Run(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   SimulatorOptions options;
   std::string out, check_only, scenario = "none", sepo;
-  bool check = false, no_markers = false, no_noise = false, verbose = false;
+  bool check = false, ceiling = false, no_markers = false, no_noise = false, verbose = false;
   long long seed = 1, noise_seed = -1;
   po::options_description desc("pointing-sim options");
   desc.add_options()("help,h", "show this help")(
@@ -66,6 +69,11 @@ int Run(int argc, char** argv) {
       "image-format", po::value(&options.image_format)->default_value("png"), "png or jpg")(
       "check", po::bool_switch(&check), "score head-hand / shoulder-hand lines of the output")(
       "check-only", po::value(&check_only), "score an existing dataset and exit")(
+      "ceiling", po::bool_switch(&ceiling),
+      "score the simulated people's own aim lines (the best any estimator can do) and exit; "
+      "writes nothing")(
+      "tolerance-deg", po::value<double>()->default_value(5.0),
+      "--ceiling: the target tolerance, deg (the recognizer's angular_tolerance_deg)")(
       "sepo", po::value(&sepo),
       "SEPO's scenes instead (docs/sepo.md): all or a list of wall,table,floor,moved")(
       "verbose,v", po::bool_switch(&verbose), "debug logs");
@@ -92,7 +100,7 @@ int Run(int argc, char** argv) {
     std::cout << result.dump() << std::endl;
     return 0;
   }
-  if (out.empty()) throw std::invalid_argument("--out DATASET is required");
+  if (out.empty() && !ceiling) throw std::invalid_argument("--out DATASET is required");
   if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
   options.seed = static_cast<std::uint64_t>(seed);
   if (vm.count("noise-seed")) {
@@ -120,6 +128,14 @@ int Run(int argc, char** argv) {
     return 0;
   }
   const pointing::sim::Simulator simulator(options);
+  if (ceiling) {
+    pointing::sim::CeilingOptions ceiling_options;
+    ceiling_options.task.angular_tolerance_deg = vm["tolerance-deg"].as<double>();
+    result["ceiling"] =
+        nlohmann::json::parse(pointing::sim::AimCeiling(simulator, ceiling_options).ToJson());
+    std::cout << result.dump() << std::endl;
+    return 0;
+  }
   const pointing::sim::SimulationSummary summary = simulator.Write(out);
   spdlog::info("{}", summary.BriefReport());
   result["summary"] = nlohmann::json::parse(summary.ToJson());
