@@ -63,6 +63,11 @@ int Run(int argc, char** argv) {
       "(13: and its speed)")("observed-extension",
                              po::bool_switch(&options.spotting.observed_extension),
                              "stage-2 feature: append |observed hand - shoulder| (1 row, metres)")(
+      "direction-radius",
+      po::value<double>(&options.hemisphere.direction_radius)
+          ->default_value(options.hemisphere.direction_radius),
+      "stage 1: radius of the sphere that places the states for pointing (labels and the "
+      "mapped hand), arm lengths (paper: 1)")(
       "class-components", po::value<std::string>(&class_components)->default_value(""),
       "stage-2 Gaussians per state of non_gesture,move_to,point_to, e.g. 4,2,2 (0 = the "
       "default 2, the paper's)")(

@@ -138,7 +138,6 @@ std::vector<const dataset::Take*> SelectTakes(const dataset::Dataset& data,
 std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
                                                      const hmm::BodyOptions& body,
                                                      const hmm::HemisphereOptions& options) {
-  (void)options;
   std::vector<hmm::HemisphereSample> samples;
   if (!take.labels) return samples;
   const auto labels = LabelsByFrame(take);
@@ -160,7 +159,8 @@ std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
     const Eigen::Matrix3d r = est->ArmFrame(hand);
     const double radius = est->arm_length_m;
     const Eigen::Vector3d head = est->head_camera.value_or(*frame.head_camera);
-    const auto ideal = ExitPoint(head, *label.target_point, shoulder, radius);
+    const auto ideal =
+        ExitPoint(head, *label.target_point, shoulder, options.direction_radius * radius);
     if (!ideal) continue;
     hmm::HemisphereSample s;
     s.observation_arm = r.transpose() * (*observed - shoulder) / radius;

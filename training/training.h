@@ -90,7 +90,8 @@ std::vector<const dataset::Take*> SelectTakes(const dataset::Dataset& data,
                                               std::vector<std::string>* skipped);
 
 /// Stage-1 samples of one take: every labelled point_to frame whose hand and target are known,
-/// its state = the grid state nearest to where the head->target line meets the hemisphere.
+/// its state = the grid state nearest to where the head->target line leaves the shoulder sphere
+/// of options.direction_radius arm lengths (1: the hemisphere).
 std::vector<hmm::HemisphereSample> HemisphereSamples(const dataset::Take& take,
                                                      const hmm::BodyOptions& body,
                                                      const hmm::HemisphereOptions& options);

@@ -148,9 +148,10 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   out.body = body;
   out.pointing_hand = body->pointing_hand;
   out.state = step.state;
-  out.mapped_hand_camera = body->shoulder_camera + radius * (r * step.direction_arm);
+  const double mapped_radius = radius * stage1_->options().direction_radius;
+  out.mapped_hand_camera = body->shoulder_camera + mapped_radius * (r * step.direction_arm);
   out.mapped_hand_posterior_camera =
-      body->shoulder_camera + radius * (r * step.posterior_direction_arm);
+      body->shoulder_camera + mapped_radius * (r * step.posterior_direction_arm);
   out.ray_camera = RayThrough(head, *out.mapped_hand_camera);
   out.ray_posterior_camera = RayThrough(head, *out.mapped_hand_posterior_camera);
 

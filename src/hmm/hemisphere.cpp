@@ -102,6 +102,8 @@ Eigen::MatrixXd HemisphereModel::Transitions(const HemisphereGrid& grid,
   POINTING_CHECK(options.transition_cutoff_deg >= 0, "transition_cutoff_deg must be >= 0");
   POINTING_CHECK(options.jump_probability >= 0 && options.jump_probability < 1,
                  "jump_probability must be in [0, 1)");
+  POINTING_CHECK(options.direction_radius >= 0.5 && options.direction_radius <= 100,
+                 "direction_radius must be in [0.5, 100] arm lengths");
   const double p = options.jump_probability;
   return ((1.0 - p) * NeighbourGaussian(grid, options)).array() + p / grid.size();
 }

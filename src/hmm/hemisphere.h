@@ -75,6 +75,14 @@ struct HemisphereOptions {
   /// EM of each state's mixture.
   int em_max_iterations = 100;
   double em_tolerance = 1e-6;
+  /// Radius of the sphere that places the states for pointing, arm lengths (paper: the
+  /// hemisphere itself, 1). A training sample's state is the one nearest to where the
+  /// head-target line leaves this sphere around the shoulder, and eq. 3's mapped hand, the
+  /// point the `hmm` ray runs through from the head, is mu_j = shoulder + direction_radius *
+  /// arm_length * d_j (also the posterior hand's radius). The observations stay (hand -
+  /// shoulder) / arm_length. Seen from the head, which sits ~0.3 m from the shoulder, one grid
+  /// step at one arm length spans up to ~1.7x its angle; a larger sphere shrinks that parallax.
+  double direction_radius = 1.0;
 };
 
 /// One labelled training sample: an observation in the arm frame and the state of its direction.

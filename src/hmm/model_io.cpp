@@ -299,6 +299,9 @@ void SaveHemisphereModel(const std::filesystem::path& path, const HemisphereMode
   e << YAML::Key << "min_samples_per_state" << YAML::Value << o.min_samples_per_state;
   e << YAML::Key << "prior_sigma" << YAML::Value << o.prior_sigma;
   e << YAML::Key << "small_gesture_radius" << YAML::Value << o.small_gesture_radius;
+  // Written only when it is not the paper's 1 (files from before it have none).
+  if (o.direction_radius != 1.0)
+    e << YAML::Key << "direction_radius" << YAML::Value << o.direction_radius;
   e << YAML::EndMap;
   e << YAML::Key << "states" << YAML::Value << YAML::BeginSeq;
   for (int j = 0; j < model.grid().size(); ++j) {
@@ -339,6 +342,12 @@ HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
   o.prior_sigma = r.Double(r.Get(on, "prior_sigma", "options"), "options.prior_sigma");
   o.small_gesture_radius =
       r.Double(r.Get(on, "small_gesture_radius", "options"), "options.small_gesture_radius");
+  if (on["direction_radius"]) {
+    o.direction_radius =
+        r.Double(r.Get(on, "direction_radius", "options"), "options.direction_radius");
+    if (!(o.direction_radius >= 0.5 && o.direction_radius <= 100))
+      r.Fail("options.direction_radius", "expected 0.5 to 100 arm lengths");
+  }
   if (!(o.transition_sigma_deg > 0)) r.Fail("options.transition_sigma_deg", "expected > 0");
   if (!(o.transition_cutoff_deg >= 0)) r.Fail("options.transition_cutoff_deg", "expected >= 0");
   if (o.components < 1) r.Fail("options.components", "expected >= 1");

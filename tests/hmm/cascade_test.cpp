@@ -158,6 +158,32 @@ TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
   EXPECT_TRUE(out.window.has_value() && out.window->allFinite());
 }
 
+// The mapped hands lie on the sphere of direction_radius arm lengths around the shoulder, and the
+// same state gives the same direction from the shoulder at any radius.
+TEST(Cascade, MappedHandsLieOnTheDirectionSphere) {
+  HemisphereOptions wide;
+  wide.direction_radius = 2.5;
+  Cascade paper(std::make_shared<const HemisphereModel>(HemisphereModel::Prior()), nullptr);
+  Cascade far(std::make_shared<const HemisphereModel>(HemisphereModel::Prior(wide)), nullptr);
+  CascadeOutput a, b;
+  for (int i = 0; i < 10; ++i) {
+    const BodyFrame f = Person(0.1 * i, Eigen::Vector3d(-0.25, -0.2, 2.5));
+    a = paper.Process(f);
+    b = far.Process(f);
+  }
+  ASSERT_TRUE(a.mapped_hand_camera && b.mapped_hand_camera && a.body && b.body);
+  ASSERT_EQ(a.state, b.state);
+  const Eigen::Vector3d& shoulder = a.body->shoulder_camera;
+  const double arm = a.body->arm_length_m;
+  EXPECT_NEAR((*a.mapped_hand_camera - shoulder).norm(), arm, 1e-9);
+  EXPECT_NEAR((*b.mapped_hand_camera - shoulder).norm(), 2.5 * arm, 1e-9);
+  EXPECT_NEAR((*b.mapped_hand_posterior_camera - shoulder).norm(),
+              2.5 * (*a.mapped_hand_posterior_camera - shoulder).norm(), 1e-9);
+  EXPECT_TRUE((*b.mapped_hand_camera - shoulder)
+                  .normalized()
+                  .isApprox((*a.mapped_hand_camera - shoulder).normalized(), 1e-12));
+}
+
 TEST(Cascade, CarriedOutputsExpireAfterResetAfter) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
   CascadeOptions options;

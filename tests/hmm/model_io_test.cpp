@@ -165,6 +165,30 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   }
 }
 
+// direction_radius round-trips; files without it are the paper's sphere (1); a bad value is
+// refused by key.
+TEST_F(ModelIo, HemisphereDirectionRadius) {
+  const fs::path p = dir_ / kHemisphereFile;
+  SaveHemisphereModel(p, HemisphereModel::Prior());
+  EXPECT_EQ(ReadTextFile(p).find("direction_radius"), std::string::npos);
+  EXPECT_EQ(LoadHemisphereModel(p).options().direction_radius, 1.0);
+  HemisphereOptions o;
+  o.direction_radius = 3.0;
+  SaveHemisphereModel(p, HemisphereModel::Prior(o));
+  EXPECT_EQ(LoadHemisphereModel(p).options().direction_radius, 3.0);
+  std::string text = ReadTextFile(p);
+  text = std::regex_replace(text, std::regex("direction_radius: 3"), "direction_radius: 0.1");
+  WriteFileAtomically(dir_ / "bad.yml", text);
+  try {
+    LoadHemisphereModel(dir_ / "bad.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "options.direction_radius");
+  }
+  o.direction_radius = 0.1;
+  EXPECT_THROW(HemisphereModel::Prior(o), std::invalid_argument);
+}
+
 // Files written before `observed_velocity` existed hold 9 features and load as such; a true flag
 // without the observed hand is refused by key.
 TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {

@@ -91,6 +91,14 @@ TEST_F(TrainCli, ClassComponentsAreWritten) {
   EXPECT_EQ(o.components_of(hmm::Phase::kPointTo), 1);
 }
 
+TEST_F(TrainCli, DirectionRadiusIsWritten) {
+  ASSERT_EQ(Train("--direction-radius 2.5"), 0) << Stderr();
+  EXPECT_EQ(
+      hmm::LoadHemisphereModel(work_ / "models" / hmm::kHemisphereFile).options().direction_radius,
+      2.5);
+  EXPECT_EQ(Train("--direction-radius 0.2"), 2);
+}
+
 TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
   EXPECT_EQ(Train("--features all"), 2);
   EXPECT_EQ(Stderr(),

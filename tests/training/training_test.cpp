@@ -53,25 +53,31 @@ TEST(Training, HemisphereSampleStateIsWhereTheHeadTargetLineLeavesTheSphere) {
   r.col(0) = Eigen::Vector3d(-1, 0, 0);
   r.col(1) = Eigen::Vector3d(0, -1, 0);
   r.col(2) = Eigen::Vector3d(0, 0, -1);
-  for (int j : {5, 30, 47, 64, 77, 88}) {
-    const dataset::TrackRow row = Row(0, head, head + Eigen::Vector3d(-0.3, 0.1, -0.3));
-    const Eigen::Vector3d on_sphere = *row.right_shoulder + arm * (r * grid.state(j).direction_arm);
-    dataset::Take take;
-    take.tracks = {row};
-    dataset::LabelRow label;
-    label.frame = 0;
-    label.phase = dataset::Phase::kPointTo;
-    label.hand = dataset::Hand::kRight;
-    label.scale = dataset::Scale::kLarge;
-    label.target_point = head + 8.0 * (on_sphere - head);  // the line passes through on_sphere
-    take.labels = std::vector<dataset::LabelRow>{label};
-    const auto samples = HemisphereSamples(take, body, hmm::HemisphereOptions{});
-    ASSERT_EQ(samples.size(), 1u);
-    EXPECT_EQ(samples[0].state, j);
-    const Eigen::Vector3d expected_obs =
-        r.transpose() * (*row.right_hand - *row.right_shoulder) / arm;
-    EXPECT_TRUE(samples[0].observation_arm.isApprox(expected_obs, 1e-12));
-  }
+  // direction_radius (arm lengths) is the sphere the line leaves; the observation stays scaled by
+  // one arm length.
+  for (const double radius : {1.0, 3.0})
+    for (int j : {5, 30, 47, 64, 77, 88}) {
+      const dataset::TrackRow row = Row(0, head, head + Eigen::Vector3d(-0.3, 0.1, -0.3));
+      const Eigen::Vector3d on_sphere =
+          *row.right_shoulder + radius * arm * (r * grid.state(j).direction_arm);
+      dataset::Take take;
+      take.tracks = {row};
+      dataset::LabelRow label;
+      label.frame = 0;
+      label.phase = dataset::Phase::kPointTo;
+      label.hand = dataset::Hand::kRight;
+      label.scale = dataset::Scale::kLarge;
+      label.target_point = head + 8.0 * (on_sphere - head);  // the line passes through on_sphere
+      take.labels = std::vector<dataset::LabelRow>{label};
+      hmm::HemisphereOptions options;
+      options.direction_radius = radius;
+      const auto samples = HemisphereSamples(take, body, options);
+      ASSERT_EQ(samples.size(), 1u);
+      EXPECT_EQ(samples[0].state, j) << "radius " << radius;
+      const Eigen::Vector3d expected_obs =
+          r.transpose() * (*row.right_hand - *row.right_shoulder) / arm;
+      EXPECT_TRUE(samples[0].observation_arm.isApprox(expected_obs, 1e-12));
+    }
 }
 
 TEST(Training, TakesWithoutLabelsOrHandsGiveNoSamples) {

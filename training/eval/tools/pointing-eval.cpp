@@ -42,6 +42,10 @@ int Run(int argc, char** argv) {
       "class-components", po::value(&class_components),
       "cross-validation: stage-2 Gaussians per state of non_gesture,move_to,point_to, e.g. 4,2,2 "
       "(as pointing-train --class-components)")(
+      "direction-radius",
+      po::value(&options.training.hemisphere.direction_radius)
+          ->default_value(options.training.hemisphere.direction_radius),
+      "cross-validation: stage-1 direction sphere, arm lengths (pointing-train's flag)")(
       "observed-extension", po::bool_switch(&options.training.spotting.observed_extension),
       "cross-validation: stage-2 feature |observed hand - shoulder| (pointing-train's flag)")(
       "features",
