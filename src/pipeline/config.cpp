@@ -123,8 +123,10 @@ RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
                 {{"stable_s", [&](N v, K kk) { e.stable_s = r.Scalar<double>(v, kk, "a number"); }},
                  {"stable_frames",
                   [&](N v, K kk) { e.stable_frames = r.Scalar<int>(v, kk, "an integer"); }},
-                 {"cursor_in_move_to", [&](N v, K kk) {
-                    e.cursor_in_move_to = r.Scalar<bool>(v, kk, "true or false");
+                 {"cursor_in_move_to",
+                  [&](N v, K kk) { e.cursor_in_move_to = r.Scalar<bool>(v, kk, "true or false"); }},
+                 {"decide_after_cursor", [&](N v, K kk) {
+                    e.decide_after_cursor = r.Scalar<bool>(v, kk, "true or false");
                   }}});
         }}},
       read.allow_other_sections);
@@ -156,6 +158,7 @@ std::string ToYaml(const RecognizerOptions& o) {
   out << YAML::Key << "stable_s" << YAML::Value << o.events.stable_s;
   out << YAML::Key << "stable_frames" << YAML::Value << o.events.stable_frames;
   out << YAML::Key << "cursor_in_move_to" << YAML::Value << o.events.cursor_in_move_to;
+  out << YAML::Key << "decide_after_cursor" << YAML::Value << o.events.decide_after_cursor;
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -144,6 +144,7 @@ void EventGenerator::Update(std::int64_t frame, double time_s, Phase phase,
       ++gesture_;
       ++counts_.gestures;
       decided_ = false;
+      cursor_gesture_ = false;
     }
     emit(PhaseEvent{s.phase, phase_});
     ++counts_.phase;
@@ -152,7 +153,8 @@ void EventGenerator::Update(std::int64_t frame, double time_s, Phase phase,
   }
 
   const bool resolved = ray_camera && task;
-  if (phase_ == Phase::kPointTo && !decided_) {
+  if (phase_ == Phase::kPointTo && !decided_ &&
+      (options_.decide_after_cursor || !cursor_gesture_)) {
     WindowKind kind = WindowKind::kNone;
     if (resolved) {
       if (task->task == Task::kTargetSelection && task->target()) kind = WindowKind::kTarget;
@@ -204,6 +206,7 @@ void EventGenerator::Update(std::int64_t frame, double time_s, Phase phase,
   if (cursor_phase && resolved && task->task == Task::kVirtualMouse && task->cursor) {
     emit(CursorEvent{*task->cursor});
     ++counts_.cursor;
+    if (phase_ == Phase::kPointTo) cursor_gesture_ = true;
   }
 }
 

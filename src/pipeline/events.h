@@ -81,6 +81,11 @@ struct EventGeneratorOptions {
   int stable_frames = 3;
   /// Emit cursor events during Move_To too (paper 5.1: the virtual mouse uses both phases).
   bool cursor_in_move_to = true;
+  /// false: a gesture that has moved the cursor in Point_To is a virtual-mouse gesture to its
+  /// end, and when its ray slides off the screen it emits neither guidance nor a target (the
+  /// person moved past the edge; the robot must not drive there). true: each Point_To frame off
+  /// the screen is resolved on its own, as the per-frame rule of task resolution.
+  bool decide_after_cursor = false;
 
   bool IsValid(std::string* why = nullptr) const;
 };
@@ -122,7 +127,8 @@ class EventGenerator {
   EventCounts counts_;
   dataset::Phase phase_ = dataset::Phase::kNonGesture;
   std::int64_t gesture_ = 0;
-  bool decided_ = false;  // target_selected or guidance already emitted in this gesture
+  bool decided_ = false;         // target_selected or guidance already emitted in this gesture
+  bool cursor_gesture_ = false;  // a cursor event in Point_To in this gesture
   std::optional<double> last_time_s_;
 
   // The current stable window of Point_To frames.

@@ -114,6 +114,9 @@ TEST(PointingRobot, ShippedSampleGivesTheLabelledTasks) {
       case dataset::Task::kVirtualMouse: {
         saw_cursor = true;
         EXPECT_FALSE(of_type("cursor").empty()) << "no cursor events for gesture " << id;
+        // Sliding off the screen is not a command (EventGeneratorOptions::decide_after_cursor).
+        EXPECT_TRUE(of_type("guidance").empty()) << "guidance in screen gesture " << id;
+        EXPECT_TRUE(of_type("target_selected").empty()) << "selection in screen gesture " << id;
         break;
       }
       default:

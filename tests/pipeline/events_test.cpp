@@ -175,6 +175,40 @@ TEST(EventGenerator, CursorEveryFrameOnAScreenInMoveToAndPointTo) {
   EXPECT_EQ(OfType(Feed(g2, Gesture(n, {1.6, 0.0, 0.825}, scene, 3, 8)), "cursor").size(), 8u);
 }
 
+// A cursor gesture whose ray slides off the screen onto the floor guides nowhere; a Move_To that
+// only passes over the screen does not make a cursor gesture.
+TEST(EventGenerator, ACursorGestureLeavingTheScreenEmitsNoGuidance) {
+  const auto scene = TestScene();
+  const Eigen::Vector3d tv(1.6, 0.0, 0.825), floor_aim(0.0, 1.3, 1.0);
+  auto off_the_edge = [&](std::int64_t n) {
+    std::vector<FrameState> f;
+    for (int i = 0; i < 3; ++i) f.push_back(Frame(n++, Phase::kMoveTo, tv, scene));
+    for (int i = 0; i < 5; ++i) f.push_back(Frame(n++, Phase::kPointTo, tv, scene));
+    for (int i = 0; i < 8; ++i) f.push_back(Frame(n++, Phase::kPointTo, floor_aim, scene));
+    f.push_back(Frame(n++, Phase::kNonGesture, floor_aim, scene));
+    return f;
+  };
+  EventGenerator g;
+  const auto events = Feed(g, off_the_edge(0));
+  EXPECT_EQ(OfType(events, "cursor").size(), 8u);
+  EXPECT_TRUE(OfType(events, "guidance").empty());
+  EventGeneratorOptions per_frame;
+  per_frame.decide_after_cursor = true;
+  EventGenerator g2(per_frame);
+  EXPECT_EQ(OfType(Feed(g2, off_the_edge(0)), "guidance").size(), 1u);
+  // The next gesture is decided again.
+  std::int64_t n = 20;
+  EXPECT_EQ(OfType(Feed(g, Gesture(n, floor_aim, scene)), "guidance").size(), 1u);
+  // Rising past the screen in Move_To, then pointing at the floor: guidance.
+  std::vector<FrameState> past;
+  for (int i = 0; i < 3; ++i) past.push_back(Frame(n++, Phase::kMoveTo, tv, scene));
+  for (int i = 0; i < 8; ++i) past.push_back(Frame(n++, Phase::kPointTo, floor_aim, scene));
+  EventGenerator g3;
+  const auto rising = Feed(g3, past);
+  EXPECT_EQ(OfType(rising, "cursor").size(), 3u);
+  EXPECT_EQ(OfType(rising, "guidance").size(), 1u);
+}
+
 TEST(EventGenerator, MissingRayBreaksTheWindow) {
   const auto scene = TestScene();
   EventGenerator g;
