@@ -5,7 +5,7 @@ add_library(pointing::sim ALIAS pointing_sim)
 target_include_directories(pointing_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pointing_sim
   PUBLIC pointing::dataset pointing::capture pointing::direction Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE pointing::common nlohmann_json::nlohmann_json spdlog::spdlog)
+  PRIVATE pointing::common pointing::hmm nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(pointing-sim tools/pointing-sim.cpp)
 target_link_libraries(pointing-sim PRIVATE pointing::sim pointing::dataset nlohmann_json::nlohmann_json

@@ -1,10 +1,13 @@
 #include "sim/ceiling.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "direction/ray.h"
+#include "hmm/hemisphere.h"
 
 namespace pointing::sim {
 namespace {
@@ -53,6 +56,7 @@ CeilingResult AimCeiling(const Simulator& simulator, const CeilingOptions& optio
   std::string why;
   if (!options.task.IsValid(&why)) throw std::invalid_argument("CeilingOptions::task: " + why);
   std::map<std::string, std::map<std::string, std::map<std::string, Sums>>> sums;
+  const hmm::HemisphereGrid grid;
   for (const TakeScript& script : simulator.Scripts()) {
     if (!script.person_present) continue;
     const SimulatedTake take = simulator.Simulate(script);
@@ -65,13 +69,29 @@ CeilingResult AimCeiling(const Simulator& simulator, const CeilingOptions& optio
       const std::string scale = large ? "large" : "small";
       const BodyPose& pose = take.poses[k];
       const ArmPose& arm = pose.arm(label.hand);
+      // Eq. 3's best case: the mapped hand of the one state (of 101) whose ray from the head
+      // comes nearest the target, on the sphere of the true arm length around the true shoulder.
+      Eigen::Matrix3d R_arm = pose.R_body;
+      if (label.hand == dataset::Hand::kLeft) R_arm.col(0) = -R_arm.col(0);
+      const double arm_m = script.subject.arm_reach_m();
+      Eigen::Vector3d best_mu = arm.hand;
+      if (label.target_point) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const hmm::HemisphereState& state : grid.states()) {
+          const Eigen::Vector3d mu = arm.shoulder + arm_m * (R_arm * state.direction_arm);
+          const Eigen::Vector3d a = mu - pose.face, b = *label.target_point - pose.face;
+          const double angle = std::atan2(a.cross(b).norm(), a.dot(b));
+          if (angle < best) best = angle, best_mu = mu;
+        }
+      }
       const std::pair<const char*, std::pair<Eigen::Vector3d, Eigen::Vector3d>> lines[] = {
           {"aim", {large ? pose.aim_eye : arm.wrist, arm.fingertip}},
           {"eye_fingertip", {pose.eye, arm.fingertip}},
           {"forearm", {arm.wrist, arm.fingertip}},
           {"elbow_hand", {arm.elbow, arm.hand}},
           {"head_hand", {pose.face, arm.hand}},
-          {"shoulder_hand", {arm.shoulder, arm.hand}}};
+          {"shoulder_hand", {arm.shoulder, arm.hand}},
+          {"hmm_best_state", {pose.face, best_mu}}};
       for (const auto& [name, points] : lines) {
         const std::optional<direction::Ray> ray =
             direction::Ray::Through(points.first, points.second);

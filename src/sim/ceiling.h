@@ -40,7 +40,10 @@ struct LineCeiling {
 /// - `eye_fingertip` (the eyes as the head is turned) and `forearm` (wrist -> fingertip): those
 ///   two lines for every gesture;
 /// - `head_hand` (the format's head, the face centre), `shoulder_hand` and `elbow_hand`: the
-///   true joint -> hand centroid, i.e. those estimators on tracks_gt.csv.
+///   true joint -> hand centroid, i.e. those estimators on tracks_gt.csv;
+/// - `hmm_best_state`: eq. 3's best case, face -> the mapped hand mu_j (true shoulder, true arm
+///   length, the paper's sphere) of the one grid state whose ray comes nearest the labelled
+///   target point: the floor of the 20 deg grid seen from the head.
 struct CeilingResult {
   double tolerance_deg = 0;
   /// [session][scale][line]; session "all" and scale "all" pool the others.

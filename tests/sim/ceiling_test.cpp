@@ -51,6 +51,17 @@ TEST(AimCeiling, TheAimErrorIsThePersonsBias) {
               std::hypot(s.forearm_bias_h_deg, s.forearm_bias_v_deg), 1.0);
 }
 
+// Eq. 3's floor: even the best of the 101 states leaves the grid's own error, a few degrees and
+// well under a grid step (20 deg).
+TEST(AimCeiling, TheBestGridStateLeavesTheGridError) {
+  const CeilingResult r = AimCeiling(Simulator(OnePerson(0.0, 0.0)));
+  const LineCeiling& best = Line(r, "large", "hmm_best_state");
+  ASSERT_GT(best.direction_frames, 20);
+  EXPECT_GT(best.direction_error_deg, 2.0);
+  EXPECT_LT(best.direction_error_deg, 10.0);
+  EXPECT_GT(best.direction_error_deg, Line(r, "large", "aim").direction_error_deg);
+}
+
 TEST(AimCeiling, PooledGroupsCountEveryFrameOnce) {
   SimulatorOptions o = OnePerson(3.0, 8.0);
   o.subjects = 2;
