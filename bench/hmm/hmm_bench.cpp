@@ -2,6 +2,8 @@
 // Baum-Welch on 240 gesture segments <= 1 s. Models are the shipped ones in models/.
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cstdlib>
 #include <random>
 #include <string>
 
@@ -13,7 +15,10 @@
 namespace pointing::hmm {
 namespace {
 
-const std::string kModels = std::string(POINTING_SOURCE_DIR) + "/models/";
+// POINTING_BENCH_MODELS=DIR/ scores other models (e.g. pointing-train --class-components 8,4,2).
+const std::string kModels = std::getenv("POINTING_BENCH_MODELS") != nullptr
+                                ? std::string(std::getenv("POINTING_BENCH_MODELS")) + "/"
+                                : std::string(POINTING_SOURCE_DIR) + "/models/";
 
 void BM_Stage1OnlineStep(benchmark::State& state) {
   const HemisphereModel model = LoadHemisphereModel(kModels + kHemisphereFile);
@@ -41,17 +46,43 @@ void BM_SpottingDecision(benchmark::State& state) {
 }
 BENCHMARK(BM_SpottingDecision)->Unit(benchmark::kMicrosecond);
 
+// As the cascade scores it: one window per model tick, slid on by one frame, in workspaces
+// that keep the emissions of the columns already seen.
+void BM_SpottingDecisionSliding(benchmark::State& state) {
+  const SpottingModel model = LoadSpottingModel(kModels + kSpottingFile);
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> n(0.0, 0.1);
+  const int dim = model.options().feature_dim(), frames = model.options().window_frames();
+  const Sequence stream = Sequence::NullaryExpr(dim, 1000 + frames, [&] { return n(rng); });
+  std::array<Hmm::Workspace, kPhaseCount> workspaces;
+  Sequence window(dim, frames);
+  int start = 0;
+  for (auto _ : state) {
+    window = stream.middleCols(start, frames);
+    start = (start + 1) % 1000;
+    const auto ll = model.LogLikelihoods(window, &workspaces);
+    benchmark::DoNotOptimize(model.Classify(ll));
+  }
+}
+BENCHMARK(BM_SpottingDecisionSliding)->Unit(benchmark::kMicrosecond);
+
 // The network decision as the cascade runs it per model tick: the three window likelihoods
-// (still reported, Fig. 16) plus one PhaseFilter step on the newest column.
+// (still reported, Fig. 16) of a window slid on by one frame, in the cascade's workspaces, plus
+// one PhaseFilter step on the newest column.
 void BM_SpottingNetworkDecision(benchmark::State& state) {
   const SpottingModel model = LoadSpottingModel(kModels + kSpottingFile);
   PhaseFilter filter(&model);
   std::mt19937_64 rng(2);
   std::normal_distribution<double> n(0.0, 0.1);
-  const Sequence window = Sequence::NullaryExpr(
-      model.options().feature_dim(), model.options().window_frames(), [&] { return n(rng); });
+  const int dim = model.options().feature_dim(), frames = model.options().window_frames();
+  const Sequence stream = Sequence::NullaryExpr(dim, 1000 + frames, [&] { return n(rng); });
+  std::array<Hmm::Workspace, kPhaseCount> workspaces;
+  Sequence window(dim, frames);
+  int start = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(model.LogLikelihoods(window));
+    window = stream.middleCols(start, frames);
+    start = (start + 1) % 1000;
+    benchmark::DoNotOptimize(model.LogLikelihoods(window, &workspaces));
     benchmark::DoNotOptimize(filter.Update(window.col(window.cols() - 1)));
   }
 }

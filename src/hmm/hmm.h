@@ -57,8 +57,13 @@ class Hmm {
   /// reused, so an online caller scoring same-sized windows allocates nothing per call.
   struct Workspace {
     Eigen::MatrixXd log_b, log_alpha;
+    /// The last call's observations and emissions: a column seen in the previous call (a window
+    /// that slid on by one frame repeats all but one) takes its emissions from there instead of
+    /// evaluating every mixture again. Exact: only bit-identical columns are reused.
+    Sequence last_observations;
+    Eigen::MatrixXd last_log_b;
   };
-  /// The same as LogLikelihood(observations), computed in `workspace`.
+  /// The same as LogLikelihood(observations), computed in `workspace` (bit-identical results).
   double LogLikelihood(const Sequence& observations, Workspace* workspace) const;
   ViterbiResult Viterbi(const Sequence& observations) const;
   /// gamma_t(i) = P(q_t = i | O), states x T; columns sum to 1.

@@ -320,8 +320,13 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
   size_t k = 0;
   for (int i = 0; i <= n; ++i) {
     const double t = t_start + i * dt;
-    while (k + 1 < size_ && At(k + 1).first < t) ++k;
-    if (k + 1 >= size_ || t <= At(k).first) {
+    while (k + 1 < size_ && At(k + 1).first < t - kSlack) ++k;
+    // A grid time on a sample (to within the slack of the time arithmetic) takes the sample
+    // itself, so a sample gives the same column in every window it is in (Hmm::Workspace
+    // reuses its emissions).
+    if (k + 1 < size_ && std::abs(At(k + 1).first - t) <= kSlack) {
+      p.col(i) = At(k + 1).second;
+    } else if (k + 1 >= size_ || t <= At(k).first + kSlack) {
       p.col(i) = At(k).second;
     } else {
       const auto& [t0, p0] = At(k);

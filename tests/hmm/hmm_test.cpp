@@ -54,6 +54,30 @@ TEST(Hmm, ForwardEqualsBruteForceEnumeration) {
   }
 }
 
+// The workspace's emission cache is exact: windows that slide, stay, jump or change one column
+// score bit-identically to a fresh computation.
+TEST(Hmm, WorkspaceLikelihoodIsExactOnSlidingWindows) {
+  std::mt19937_64 rng(11);
+  const Hmm m = RandomHmm(3, 2, rng);
+  const Sequence stream = SampleSequence(m, 60, rng);
+  Hmm::Workspace w;
+  int checked = 0;
+  for (int start = 0; start + 5 <= stream.cols(); ++start) {
+    Sequence window = stream.middleCols(start, 5);
+    if (start % 7 == 3) window(1, 2) += 0.25;  // one column never seen before
+    if (start % 11 == 5) window = stream.middleCols((start * 13) % 50, 5);  // a jump
+    for (int repeat = 0; repeat < 1 + start % 2; ++repeat) {  // sometimes the same window twice
+      EXPECT_EQ(m.LogLikelihood(window, &w), m.LogLikelihood(window)) << "start " << start;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 60);
+  // Another model's workspace shape (other states) is not reused.
+  const Hmm other = RandomHmm(2, 1, rng);
+  const Sequence o = SampleSequence(other, 5, rng);
+  EXPECT_EQ(other.LogLikelihood(o, &w), other.LogLikelihood(o));
+}
+
 TEST(Hmm, ViterbiIsTheBestPathAndNeverExceedsTheLikelihood) {
   std::mt19937_64 rng(11);
   for (int trial = 0; trial < 50; ++trial) {
