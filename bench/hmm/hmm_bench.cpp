@@ -46,44 +46,51 @@ void BM_SpottingDecision(benchmark::State& state) {
 }
 BENCHMARK(BM_SpottingDecision)->Unit(benchmark::kMicrosecond);
 
-// As the cascade scores it: one window per model tick, slid on by one frame, in workspaces
-// that keep the emissions of the columns already seen.
+// Windows as the cascade scores them: one per model tick, slid on by one frame over a random
+// feature stream, scored in workspaces that keep the emissions of the columns already seen.
+class SlidingWindows {
+ public:
+  explicit SlidingWindows(const SpottingModel& model) : model_(model) {
+    std::mt19937_64 rng(2);
+    std::normal_distribution<double> n(0.0, 0.1);
+    stream_ =
+        Sequence::NullaryExpr(model.options().feature_dim(),
+                              kStream + model.options().window_frames(), [&] { return n(rng); });
+    window_.resize(stream_.rows(), model.options().window_frames());
+  }
+  // The next window's three log-likelihoods.
+  std::array<double, kPhaseCount> Next() {
+    window_ = stream_.middleCols(start_, window_.cols());
+    start_ = (start_ + 1) % kStream;
+    return model_.LogLikelihoods(window_, &workspaces_);
+  }
+  const Sequence& window() const { return window_; }
+
+ private:
+  static constexpr int kStream = 1000;
+  const SpottingModel& model_;
+  Sequence stream_, window_;
+  std::array<Hmm::Workspace, kPhaseCount> workspaces_;
+  int start_ = 0;
+};
+
 void BM_SpottingDecisionSliding(benchmark::State& state) {
   const SpottingModel model = LoadSpottingModel(kModels + kSpottingFile);
-  std::mt19937_64 rng(2);
-  std::normal_distribution<double> n(0.0, 0.1);
-  const int dim = model.options().feature_dim(), frames = model.options().window_frames();
-  const Sequence stream = Sequence::NullaryExpr(dim, 1000 + frames, [&] { return n(rng); });
-  std::array<Hmm::Workspace, kPhaseCount> workspaces;
-  Sequence window(dim, frames);
-  int start = 0;
-  for (auto _ : state) {
-    window = stream.middleCols(start, frames);
-    start = (start + 1) % 1000;
-    const auto ll = model.LogLikelihoods(window, &workspaces);
-    benchmark::DoNotOptimize(model.Classify(ll));
-  }
+  SlidingWindows windows(model);
+  for (auto _ : state) benchmark::DoNotOptimize(model.Classify(windows.Next()));
 }
 BENCHMARK(BM_SpottingDecisionSliding)->Unit(benchmark::kMicrosecond);
 
 // The network decision as the cascade runs it per model tick: the three window likelihoods
-// (still reported, Fig. 16) of a window slid on by one frame, in the cascade's workspaces, plus
-// one PhaseFilter step on the newest column.
+// (still reported, Fig. 16) of a sliding window plus one PhaseFilter step on the newest column.
 void BM_SpottingNetworkDecision(benchmark::State& state) {
   const SpottingModel model = LoadSpottingModel(kModels + kSpottingFile);
   PhaseFilter filter(&model);
-  std::mt19937_64 rng(2);
-  std::normal_distribution<double> n(0.0, 0.1);
-  const int dim = model.options().feature_dim(), frames = model.options().window_frames();
-  const Sequence stream = Sequence::NullaryExpr(dim, 1000 + frames, [&] { return n(rng); });
-  std::array<Hmm::Workspace, kPhaseCount> workspaces;
-  Sequence window(dim, frames);
-  int start = 0;
+  SlidingWindows windows(model);
   for (auto _ : state) {
-    window = stream.middleCols(start, frames);
-    start = (start + 1) % 1000;
-    benchmark::DoNotOptimize(model.LogLikelihoods(window, &workspaces));
-    benchmark::DoNotOptimize(filter.Update(window.col(window.cols() - 1)));
+    benchmark::DoNotOptimize(windows.Next());
+    const Sequence& w = windows.window();
+    benchmark::DoNotOptimize(filter.Update(w.col(w.cols() - 1)));
   }
 }
 BENCHMARK(BM_SpottingNetworkDecision)->Unit(benchmark::kMicrosecond);
