@@ -69,8 +69,8 @@ int Run(int argc, char** argv) {
       "stage 1: radius of the sphere that places the states for pointing (labels and the "
       "mapped hand), arm lengths (paper: 1)")(
       "class-components", po::value<std::string>(&class_components)->default_value(""),
-      "stage-2 Gaussians per state of non_gesture,move_to,point_to, e.g. 4,2,2 (0 = the "
-      "default 2, the paper's)")(
+      "stage-2 Gaussians per state of non_gesture,move_to,point_to (default 8,4,2; 0 = 2, the "
+      "paper's; 0,0,0 = the paper's model)")(
       "decision",
       po::value<std::string>(&decision)->default_value(
           pointing::hmm::SpottingDecisionName(options.spotting.decision)),

@@ -74,10 +74,11 @@ struct SpottingOptions {
   /// Gaussians per state of each class's HMM (index = Phase); 0 = `components` (the paper: 2 for
   /// every class). Non_gesture gathers rest and several idle actions (scratching the head,
   /// waving, a hand on the chest, clasped hands), a multi-modal class. The three HMMs keep
-  /// `states` states. 8, 4, 2 (chosen on an inner leave-one-subject-out split of s01-s06) gives
-  /// leave-one-subject-out PRR 85.29 -> 86.61 %, Move_To recall 69.0 -> 69.7 %, but the spotting
-  /// decision ~2.3x slower, beyond its 10 us budget (docs/results.md), so the default stays 2.
-  std::array<int, kPhaseCount> class_components{0, 0, 0};
+  /// `states` states. 8, 4, 2, chosen on an inner leave-one-subject-out split of s01-s06 (seventh
+  /// session), gives leave-one-subject-out PRR 85.29 -> 86.61 %, Move_To recall 69.0 -> 69.7 %
+  /// (docs/results.md); since the cascade reuses the emissions of the columns a sliding window
+  /// repeats, its per-tick decision takes 4-8 us (<= 10 us). {0, 0, 0}: the paper's 2 everywhere.
+  std::array<int, kPhaseCount> class_components{8, 4, 2};
   CovarianceType covariance_type = CovarianceType::kFull;
   /// Covariance floor, m^2 for positions and (m/s)^2 for velocities (1e-4 = 1 cm, 1 cm/s).
   double covariance_floor = 1e-4;
