@@ -64,7 +64,7 @@ class SlidingWindows {
     start_ = (start_ + 1) % kStream;
     return model_.LogLikelihoods(window_, &workspaces_);
   }
-  const Sequence& window() const { return window_; }
+  const std::array<Hmm::Workspace, kPhaseCount>& workspaces() const { return workspaces_; }
 
  private:
   static constexpr int kStream = 1000;
@@ -82,15 +82,15 @@ void BM_SpottingDecisionSliding(benchmark::State& state) {
 BENCHMARK(BM_SpottingDecisionSliding)->Unit(benchmark::kMicrosecond);
 
 // The network decision as the cascade runs it per model tick: the three window likelihoods
-// (still reported, Fig. 16) of a sliding window plus one PhaseFilter step on the newest column.
+// (still reported, Fig. 16) of a sliding window plus one PhaseFilter step on the newest column,
+// whose log densities the window scoring has just computed.
 void BM_SpottingNetworkDecision(benchmark::State& state) {
   const SpottingModel model = LoadSpottingModel(kModels + kSpottingFile);
   PhaseFilter filter(&model);
   SlidingWindows windows(model);
   for (auto _ : state) {
     benchmark::DoNotOptimize(windows.Next());
-    const Sequence& w = windows.window();
-    benchmark::DoNotOptimize(filter.Update(w.col(w.cols() - 1)));
+    benchmark::DoNotOptimize(filter.UpdateFromScored(windows.workspaces()));
   }
 }
 BENCHMARK(BM_SpottingNetworkDecision)->Unit(benchmark::kMicrosecond);

@@ -176,8 +176,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   if (full && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(window_buffer_, &stage2_workspaces_);
     if (phase_filter_) {
-      out.phase = phase_filter_->Update(window_buffer_.col(window_buffer_.cols() - 1), nullptr,
-                                        frame.time_s);
+      out.phase = phase_filter_->UpdateFromScored(stage2_workspaces_, nullptr, frame.time_s);
       out.phase_time_s = phase_filter_->decided_time_s();
     } else {
       out.phase = stage2_->Classify(*out.log_likelihoods);

@@ -122,6 +122,23 @@ Phase PhaseFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& column,
     for (int i = 0; i < s; ++i)
       log_b_(c * s + i) =
           o.network.emission_weight * model_->models()[c].emissions()[i].LogDensity(column.data());
+  return Step(posterior, time_s);
+}
+
+Phase PhaseFilter::UpdateFromScored(const std::array<Hmm::Workspace, kPhaseCount>& scored,
+                                    std::array<double, kPhaseCount>* posterior, double time_s) {
+  const int s = states_per_class_;
+  const double weight = model_->options().network.emission_weight;
+  for (int c = 0; c < kPhaseCount; ++c) {
+    const Eigen::MatrixXd& log_b = scored[c].log_b;
+    POINTING_CHECK(log_b.rows() == s && log_b.cols() >= 1,
+                   "PhaseFilter::UpdateFromScored needs a window scored by this model");
+    for (int i = 0; i < s; ++i) log_b_(c * s + i) = weight * log_b(i, log_b.cols() - 1);
+  }
+  return Step(posterior, time_s);
+}
+
+Phase PhaseFilter::Step(std::array<double, kPhaseCount>* posterior, double time_s) {
   predicted_.noalias() = transition_.transpose() * alpha_;
   const double m = log_b_.maxCoeff();
   emission_ = (log_b_.array() - m).exp();

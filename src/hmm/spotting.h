@@ -179,6 +179,12 @@ class PhaseFilter {
   /// `posterior` gets the three class probabilities when non-null.
   Phase Update(const Eigen::Ref<const Eigen::VectorXd>& column,
                std::array<double, kPhaseCount>* posterior = nullptr, double time_s = 0.0);
+  /// The same as Update(newest column of the window), bit-identical, for a window the model has
+  /// just scored into `scored` (SpottingModel::LogLikelihoods with workspaces): the newest
+  /// column's per-state log densities are taken from there instead of evaluating the mixtures
+  /// again. @throws std::invalid_argument if a workspace does not hold a scored window.
+  Phase UpdateFromScored(const std::array<Hmm::Workspace, kPhaseCount>& scored,
+                         std::array<double, kPhaseCount>* posterior = nullptr, double time_s = 0.0);
   /// One model frame without an observation (the hand unseen): the transitions alone move the
   /// filtered probability (a missing observation's likelihood is 1). Returns as Update.
   Phase Predict(std::array<double, kPhaseCount>* posterior = nullptr, double time_s = 0.0);
@@ -190,6 +196,8 @@ class PhaseFilter {
   const Eigen::MatrixXd& transition() const { return transition_; }
 
  private:
+  // The forward step on log_b_ (filled by the caller), then Push.
+  Phase Step(std::array<double, kPhaseCount>* posterior, double time_s);
   // Stores the newest filtered vector alpha_, its scaled emissions and its time, then decides.
   Phase Push(const Eigen::VectorXd& scaled_emission, double time_s,
              std::array<double, kPhaseCount>* posterior);

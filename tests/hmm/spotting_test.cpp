@@ -298,6 +298,29 @@ TEST(PhaseFilter, FollowsNonGestureMoveToPointTo) {
   EXPECT_THROW(f.Update(Eigen::VectorXd::Constant(6, NAN)), std::invalid_argument);
 }
 
+// The cascade's path (score the window, then step on its newest column's densities) decides
+// exactly as Update on the column, on sliding windows with the fixed-lag decision.
+TEST(PhaseFilter, UpdateFromTheScoredWindowEqualsUpdate) {
+  const SpottingModel m = SeparableModel(SpottingDecision::kNetwork);
+  PhaseFilter by_column(&m, 2), by_scored(&m, 2);
+  std::array<Hmm::Workspace, kPhaseCount> workspaces;
+  std::mt19937_64 rng(5);
+  const int frames = m.options().window_frames();
+  Sequence stream(6, 30 + frames);
+  for (int t = 0; t < stream.cols(); ++t)
+    stream.col(t) = SyntheticWindow(t < 12 ? 0 : (t < 18 ? 1 : 2), rng).col(2);
+  for (int t = 0; t + frames <= stream.cols(); ++t) {
+    const Sequence window = stream.middleCols(t, frames);
+    m.LogLikelihoods(window, &workspaces);
+    std::array<double, kPhaseCount> a{}, b{};
+    EXPECT_EQ(by_scored.UpdateFromScored(workspaces, &b, 0.1 * t),
+              by_column.Update(window.col(frames - 1), &a, 0.1 * t));
+    EXPECT_EQ(a, b) << "t " << t;  // bit-identical
+  }
+  EXPECT_THROW(by_scored.UpdateFromScored(std::array<Hmm::Workspace, kPhaseCount>{}),
+               std::invalid_argument);
+}
+
 // Property: with a lag of L frames the decision after frame t is the forward-backward posterior
 // P(q_(t-L) | o_1..o_t) of the joined 9-state HMM (about frame 0 while t < L), summed per class.
 TEST(PhaseFilter, FixedLagDecisionEqualsForwardBackwardOnTheJoinedHmm) {
