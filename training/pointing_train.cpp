@@ -59,10 +59,10 @@ int Run(int argc, char** argv) {
       po::value<std::string>(&features)->default_value(
           pointing::training::FeatureSetName(options.spotting)),
       "stage-2 features: paper (6: the mapped hand and its velocity), observed_hand (9: and the "
-      "tracked hand), observed_velocity (12: and the tracked hand's velocity) or observed_speed "
-      "(13: and its speed)")("observed-extension",
-                             po::bool_switch(&options.spotting.observed_extension),
-                             "stage-2 feature: append |observed hand - shoulder| (1 row, metres)")(
+      "tracked hand), observed_velocity (12: and the tracked hand's velocity), observed_speed "
+      "(13: and its speed) or observed_lookahead (16: and its velocity one model frame ahead)")(
+      "observed-extension", po::bool_switch(&options.spotting.observed_extension),
+      "stage-2 feature: append |observed hand - shoulder| (1 row, metres)")(
       "direction-radius",
       po::value<double>(&options.hemisphere.direction_radius)
           ->default_value(options.hemisphere.direction_radius),
@@ -106,7 +106,8 @@ int Run(int argc, char** argv) {
   if (vm.count("all-windows")) options.whole_windows_only = false;
   if (!pointing::training::SetFeatureSet(features, &options.spotting))
     throw po::error(
-        "--features must be paper, observed_hand, observed_velocity or observed_speed, not '" +
+        "--features must be paper, observed_hand, observed_velocity, observed_speed or "
+        "observed_lookahead, not '" +
         features + "'");
   if (!class_components.empty()) {
     if (const auto k = pointing::training::ParseClassComponents(class_components)) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -49,20 +50,23 @@ std::optional<Eigen::Vector3d> ExitPoint(const Eigen::Vector3d& head, const Eige
 std::string FeatureSetName(const hmm::SpottingOptions& o) {
   if (!o.observed_hand) return "paper";
   if (!o.observed_velocity) return "observed_hand";
-  return o.observed_speed ? "observed_speed" : "observed_velocity";
+  if (!o.observed_speed) return "observed_velocity";
+  return o.observed_lookahead ? "observed_lookahead" : "observed_speed";
 }
 
 bool SetFeatureSet(const std::string& name, hmm::SpottingOptions* o) {
   POINTING_CHECK(o != nullptr, "SetFeatureSet: null options");
   int rows = 0;
-  for (const char* n : {"paper", "observed_hand", "observed_velocity", "observed_speed"}) {
+  for (const char* n :
+       {"paper", "observed_hand", "observed_velocity", "observed_speed", "observed_lookahead"}) {
     if (name == n) break;
     ++rows;
   }
-  if (rows == 4) return false;
+  if (rows == 5) return false;
   o->observed_hand = rows >= 1;
   o->observed_velocity = rows >= 2;
   o->observed_speed = rows >= 3;
+  o->observed_lookahead = rows >= 4;
   return true;
 }
 
@@ -185,6 +189,8 @@ void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
   double segment_start_s = -std::numeric_limits<double>::infinity();
   std::optional<dataset::Phase> previous;
   const double window_s = options.window_frames() / options.model_fps;
+  // (phase, segment start) of the rows by time: a lookahead window is about an older frame.
+  std::map<double, std::pair<std::optional<dataset::Phase>, double>> by_time;
   for (const auto& row : take.tracks) {
     hmm::CascadeOutput out = cascade.Process(pipeline::ToBodyFrame(row));
     const auto it = labels.find(row.frame);
@@ -192,10 +198,13 @@ void SpottingWindows(const dataset::Take& take, const hmm::BodyOptions& body,
         it == labels.end() ? std::nullopt : std::optional(it->second->phase);
     if (phase != previous) segment_start_s = row.time_s;
     previous = phase;
-    if (!out.window || !phase) continue;
-    // The window's first sample lies window_s before this frame (its velocity one step more).
-    if (whole_windows_only && row.time_s - window_s < segment_start_s - 1e-6) continue;
-    (*windows)[static_cast<int>(ToPhase(*phase))].push_back(std::move(*out.window));
+    by_time[row.time_s] = {phase, segment_start_s};
+    if (!out.window) continue;
+    const auto about = by_time.find(out.window_time_s);
+    if (about == by_time.end() || !about->second.first) continue;
+    // The window's first sample lies window_s before its frame (its velocity one step more).
+    if (whole_windows_only && out.window_time_s - window_s < about->second.second - 1e-6) continue;
+    (*windows)[static_cast<int>(ToPhase(*about->second.first))].push_back(std::move(*out.window));
   }
 }
 

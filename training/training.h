@@ -67,11 +67,12 @@ struct TrainingSummary {
 /// components), as for SpottingOptions::class_components; nullopt unless three integers >= 0.
 std::optional<std::array<int, hmm::kPhaseCount>> ParseClassComponents(const std::string& text);
 
-/// The stage-2 feature set of `o`: paper (6), observed_hand (9), observed_velocity (12) or
-/// observed_speed (13: the default since the seventh session); observed_extension is separate.
+/// The stage-2 feature set of `o`: paper (6), observed_hand (9), observed_velocity (12),
+/// observed_speed (13, the seventh session's default) or observed_lookahead (16: the default
+/// since the ninth session); observed_extension is separate.
 std::string FeatureSetName(const hmm::SpottingOptions& o);
-/// Sets observed_hand, observed_velocity and observed_speed from a FeatureSetName; false (o
-/// untouched) for any other name.
+/// Sets observed_hand, observed_velocity, observed_speed and observed_lookahead from a
+/// FeatureSetName; false (o untouched) for any other name.
 bool SetFeatureSet(const std::string& name, hmm::SpottingOptions* o);
 
 /// dataset enums as hmm enums (a tracks.csv row as an hmm::BodyFrame: pipeline::ToBodyFrame).

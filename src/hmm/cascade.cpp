@@ -21,7 +21,8 @@ std::shared_ptr<const HemisphereModel> RequireModel(std::shared_ptr<const Hemisp
 /// The feature window stage 2 is scored on, shaped by the features its options ask for.
 FeatureWindow WindowFor(const SpottingOptions& o) {
   return FeatureWindow(o.model_fps, o.window_frames(), o.observed_hand ? 3 : 0,
-                       o.observed_velocity ? 3 : 0, o.observed_extension, o.observed_speed);
+                       o.observed_velocity ? 3 : 0, o.observed_extension, o.observed_speed,
+                       o.observed_lookahead);
 }
 
 }  // namespace
@@ -40,10 +41,17 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
   POINTING_CHECK(options_.reset_after_s > 0, "CascadeOptions.reset_after_s must be > 0");
   POINTING_CHECK(options_.decision_lag_s >= 0 && std::isfinite(options_.decision_lag_s),
                  "CascadeOptions.decision_lag_s must be >= 0");
-  if (stage2_ && stage2_->options().decision == SpottingDecision::kNetwork) {
+  if (stage2_) {
+    // decision_lag_s is the whole delay: a lookahead window gives one model frame of it.
+    const int ahead = stage2_->options().observed_lookahead ? 1 : 0;
     const int lag =
         static_cast<int>(std::lround(options_.decision_lag_s * stage2_->options().model_fps));
-    phase_filter_ = std::make_unique<PhaseFilter>(stage2_.get(), lag);
+    POINTING_CHECK(lag >= ahead,
+                   "CascadeOptions.decision_lag_s must be at least one model frame (" +
+                       std::to_string(1.0 / stage2_->options().model_fps) +
+                       " s) for a model with observed_lookahead");
+    if (stage2_->options().decision == SpottingDecision::kNetwork)
+      phase_filter_ = std::make_unique<PhaseFilter>(stage2_.get(), lag - ahead);
   }
 }
 
@@ -55,6 +63,7 @@ void Cascade::Reset() {
   last_ = CascadeOutput{};
   last_hand_time_s_.reset();
   next_tick_s_.reset();
+  last_tick_time_s_.reset();
   next_body_tick_s_.reset();
   last_step_.reset();
 }
@@ -100,7 +109,12 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     // point_to after move_to's mean length instead of freezing in move_to).
     if (phase_filter_ && last_hand_time_s_ && std::isfinite(frame.time_s) &&
         ModelTick(frame.time_s, period, &next_tick_s_)) {
-      out.phase = phase_filter_->Predict(nullptr, frame.time_s);
+      // With lookahead this tick would have completed the previous tick's column.
+      const double about_s = stage2_->options().observed_lookahead && last_tick_time_s_
+                                 ? *last_tick_time_s_
+                                 : frame.time_s;
+      last_tick_time_s_ = frame.time_s;
+      out.phase = phase_filter_->Predict(nullptr, about_s);
       out.phase_time_s = phase_filter_->decided_time_s();
       last_.phase = out.phase;
       last_.phase_time_s = out.phase_time_s;
@@ -110,6 +124,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
       filter_.Reset();
       if (phase_filter_) phase_filter_->Reset();
       window_.Reset();
+      last_tick_time_s_.reset();
       // Expired: the state was reset, so no decision or ray is held any longer (the hand may be
       // down behind the body, or the person gone).
       out.pointing_hand = Hand::kNone;
@@ -129,6 +144,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     if (phase_filter_) phase_filter_->Reset();
     window_.Reset();
     next_tick_s_.reset();
+    last_tick_time_s_.reset();
     last_step_.reset();
   }
   last_hand_time_s_ = frame.time_s;
@@ -165,6 +181,10 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   const Eigen::Vector3d feature_arm =
       radius * (window_options_.input == SpottingInput::kPosterior ? step.posterior_direction_arm
                                                                    : step.direction_arm);
+  // A lookahead window's newest column is about the previous tick.
+  const double column_time_s =
+      window_options_.observed_lookahead && last_tick_time_s_ ? *last_tick_time_s_ : frame.time_s;
+  last_tick_time_s_ = frame.time_s;
   if (window_options_.observed_hand) {
     const Eigen::Vector3d observed_arm = observation_arm * radius;  // no temporary VectorXd
     window_.Push(frame.time_s, feature_arm, observed_arm);
@@ -172,15 +192,18 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     window_.Push(frame.time_s, feature_arm);
   }
   const bool full = window_.WindowInto(&window_buffer_);
-  if (full && options_.output_window) out.window = window_buffer_;
+  if (full && options_.output_window) {
+    out.window = window_buffer_;
+    out.window_time_s = column_time_s;
+  }
   if (full && stage2_) {
     out.log_likelihoods = stage2_->LogLikelihoods(window_buffer_, &stage2_workspaces_);
     if (phase_filter_) {
-      out.phase = phase_filter_->UpdateFromScored(stage2_workspaces_, nullptr, frame.time_s);
+      out.phase = phase_filter_->UpdateFromScored(stage2_workspaces_, nullptr, column_time_s);
       out.phase_time_s = phase_filter_->decided_time_s();
     } else {
       out.phase = stage2_->Classify(*out.log_likelihoods);
-      out.phase_time_s = frame.time_s;
+      out.phase_time_s = column_time_s;
     }
   } else {
     out.phase = Phase::kNonGesture;

@@ -38,8 +38,10 @@ struct CascadeOptions {
   /// Copy each tick's feature window into CascadeOutput::window (training reads it). Off, the
   /// window stays in the cascade's own buffer and a frame allocates nothing (the onboard chain).
   bool output_window = true;
-  /// Network decision only: decide the phase this long after the frame it is about (a fixed-lag
-  /// smoother, PhaseFilter), seconds, rounded to whole model frames. 0 = filtering: the phase of
+  /// Decide the phase this long after the frame it is about, seconds, rounded to whole model
+  /// frames: a model with SpottingOptions::observed_lookahead takes one model frame of it (its
+  /// window reaches one frame past the frame it is about; then it must be >= 1 frame), the
+  /// network decision's fixed-lag smoother (PhaseFilter) the rest. 0 = filtering: the phase of
   /// the newest frame. CascadeOutput::phase_time_s says which frame a decision is about.
   double decision_lag_s = 0.2;
 };
@@ -65,6 +67,9 @@ struct CascadeOutput {
   /// The feature_dim x window_frames features scored on this frame (training reads them);
   /// nullopt on frames between model-rate ticks, and always with output_window off.
   std::optional<Sequence> window;
+  /// Time of the frame the window's newest column is about: time_s, or the previous model tick's
+  /// frame with SpottingOptions::observed_lookahead (set with `window`).
+  double window_time_s = 0.0;
 };
 
 class Cascade {
@@ -93,6 +98,7 @@ class Cascade {
   CascadeOutput last_;
   std::optional<double> last_hand_time_s_;
   std::optional<double> next_tick_s_;       // model clock of stages 1 and 2
+  std::optional<double> last_tick_time_s_;  // the previous tick's frame time (lookahead windows)
   std::optional<double> next_body_tick_s_;  // model clock of the body estimator's state
   std::optional<HemisphereFilter::Step> last_step_;
 };

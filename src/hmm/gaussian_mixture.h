@@ -16,7 +16,7 @@ namespace pointing::hmm {
 enum class CovarianceType { kFull = 0, kDiagonal = 1 };
 
 /// Largest feature dimension (the cascade uses 3 and 6); keeps the density loop allocation-free.
-inline constexpr int kMaxDim = 16;
+inline constexpr int kMaxDim = 24;
 
 /// Log densities below this are clamped, so far-away observations stay finite (a Mahalanobis
 /// distance of 2e100 is already "impossible" for every purpose here).

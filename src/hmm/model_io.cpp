@@ -383,11 +383,16 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
     for (const char* f : {"hand_v_outward_mps", "hand_v_up_mps", "hand_v_forward_mps"}) e << f;
   if (o.observed_extension) e << "hand_extension_m";
   if (o.observed_speed) e << "hand_speed_mps";
+  if (o.observed_lookahead)
+    for (const char* f :
+         {"hand_v_ahead_outward_mps", "hand_v_ahead_up_mps", "hand_v_ahead_forward_mps"})
+      e << f;
   e << YAML::EndSeq;
   e << YAML::Key << "observed_hand" << YAML::Value << o.observed_hand;
   e << YAML::Key << "observed_velocity" << YAML::Value << o.observed_velocity;
   e << YAML::Key << "observed_extension" << YAML::Value << o.observed_extension;
   e << YAML::Key << "observed_speed" << YAML::Value << o.observed_speed;
+  e << YAML::Key << "observed_lookahead" << YAML::Value << o.observed_lookahead;
   e << YAML::Key << "class_components" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int c = 0; c < kPhaseCount; ++c) e << o.components_of(static_cast<Phase>(c));
   e << YAML::EndSeq;
@@ -466,6 +471,9 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   o.observed_speed = flag("observed_speed");
   if (o.observed_speed && !o.observed_velocity)
     r.Fail("observed_speed", "needs observed_velocity: true");
+  o.observed_lookahead = flag("observed_lookahead");  // absent before the ninth session
+  if (o.observed_lookahead && !o.observed_velocity)
+    r.Fail("observed_lookahead", "needs observed_velocity: true");
   const Eigen::VectorXd prior = r.Vector(r.Get(root, "log_prior", ""), "log_prior", kPhaseCount);
   for (int c = 0; c < kPhaseCount; ++c) o.log_prior[c] = prior(c);
   o.model_fps = r.Double(r.Get(root, "model_fps", ""), "model_fps");

@@ -42,6 +42,8 @@ void SpottingOptions::Validate() const {
                  "SpottingOptions.observed_extension needs observed_hand");
   POINTING_CHECK(observed_velocity || !observed_speed,
                  "SpottingOptions.observed_speed needs observed_velocity");
+  POINTING_CHECK(observed_velocity || !observed_lookahead,
+                 "SpottingOptions.observed_lookahead needs observed_velocity");
   for (double p : log_prior)
     POINTING_CHECK(std::isfinite(p), "SpottingOptions.log_prior must be finite");
   for (int c = 0; c < kPhaseCount; ++c) {
@@ -225,7 +227,7 @@ SpottingModel::SpottingModel(const SpottingOptions& options, std::array<Hmm, kPh
   options_.Validate();
   for (const Hmm& m : models_)
     POINTING_CHECK(m.dim() == options_.feature_dim(),
-                   "spotting HMMs must have feature_dim() (6 to 14) dimensions");
+                   "spotting HMMs must have feature_dim() (6 to 17) dimensions");
 }
 
 SpottingModel SpottingModel::Train(const std::array<std::vector<Sequence>, kPhaseCount>& windows,
@@ -279,13 +281,15 @@ Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelih
 }
 
 FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim,
-                             int extra_velocity_dim, bool extra_norm, bool extra_speed)
+                             int extra_velocity_dim, bool extra_norm, bool extra_speed,
+                             bool lookahead)
     : model_fps_(model_fps),
       window_frames_(window_frames),
       extra_dim_(extra_dim),
       extra_velocity_dim_(extra_velocity_dim),
       extra_norm_(extra_norm),
-      extra_speed_(extra_speed) {
+      extra_speed_(extra_speed),
+      lookahead_(lookahead) {
   POINTING_CHECK(model_fps > 0 && window_frames >= 1 && extra_dim >= 0 && extra_velocity_dim >= 0 &&
                      extra_velocity_dim <= extra_dim,
                  "FeatureWindow needs fps > 0, frames >= 1 and 0 <= extra_velocity_dim <= "
@@ -313,7 +317,7 @@ void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm,
   sample.second.resize(3 + extra_dim_);
   sample.second << position_arm, extra;
   // Keep what the window needs (window_frames + 1 samples back) plus one bracketing sample.
-  const double span = (window_frames_ + 1) / model_fps_;
+  const double span = (window_frames_ + 1 + (lookahead_ ? 1 : 0)) / model_fps_;
   while (size_ > 2 && At(1).first <= time_s - span) head_ = (head_ + 1) % ring_.size(), --size_;
 }
 
@@ -327,15 +331,16 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
   POINTING_CHECK(out != nullptr, "FeatureWindow::WindowInto: null output");
   if (size_ == 0) return false;
   const int n = window_frames_;
+  const int ahead = lookahead_ ? 1 : 0;
   const double t_end = At(size_ - 1).first;
   const double dt = 1.0 / model_fps_;
-  const double t_start = t_end - n * dt;
+  const double t_start = t_end - (n + ahead) * dt;
   constexpr double kSlack = 1e-6;  // seconds: timestamps written with finite precision
   if (At(0).first > t_start + kSlack) return false;
   Eigen::MatrixXd& p = resampled_;
-  p.resize(3 + extra_dim_, n + 1);
+  p.resize(3 + extra_dim_, n + 1 + ahead);
   size_t k = 0;
-  for (int i = 0; i <= n; ++i) {
+  for (int i = 0; i <= n + ahead; ++i) {
     const double t = t_start + i * dt;
     while (k + 1 < size_ && At(k + 1).first < t - kSlack) ++k;
     // A grid time on a sample (to within the slack of the time arithmetic) takes the sample
@@ -355,7 +360,7 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
   Sequence& features = *out;
   const int v = extra_velocity_dim_;
   const int base = 6 + extra_dim_ + v;
-  features.resize(base + (extra_norm_ ? 1 : 0) + (extra_speed_ ? 1 : 0), n);
+  features.resize(base + (extra_norm_ ? 1 : 0) + (extra_speed_ ? 1 : 0) + ahead * v, n);
   for (int i = 0; i < n; ++i) {
     features.block<3, 1>(0, i) = p.block<3, 1>(0, i + 1);
     features.block<3, 1>(3, i) = (p.block<3, 1>(0, i + 1) - p.block<3, 1>(0, i)) * model_fps_;
@@ -365,7 +370,10 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
           (p.col(i + 1).segment(3, v) - p.col(i).segment(3, v)) * model_fps_;
     int row = base;
     if (extra_norm_) features(row++, i) = features.col(i).segment<3>(6).norm();
-    if (extra_speed_) features(row, i) = features.col(i).segment<3>(6 + extra_dim_).norm();
+    if (extra_speed_) features(row++, i) = features.col(i).segment<3>(6 + extra_dim_).norm();
+    if (ahead > 0)
+      features.col(i).segment(row, v) =
+          (p.col(i + 2).segment(3, v) - p.col(i + 1).segment(3, v)) * model_fps_;
   }
   return true;
 }

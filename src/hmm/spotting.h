@@ -103,6 +103,12 @@ struct SpottingOptions {
   /// a Gaussian on the velocity cannot say "fast in any direction". Needs observed_velocity.
   /// Leave-one-subject-out alone: PRR 84.88 -> 85.29 %, Move_To recall 67.5 -> 69.0 %.
   bool observed_speed = true;
+  /// Look one model frame ahead: the window ends one model frame before the newest sample, and
+  /// each column gets the observed hand's velocity over the next model frame (3 rows, m/s), so
+  /// the first frame of a movement (whose backward velocity is still ~0) shows it. The decision
+  /// is about a frame one model frame older (CascadeOptions::decision_lag_s counts on top).
+  /// Needs observed_velocity.
+  bool observed_lookahead = true;
   /// kNetwork by default: PRR 0.747 -> 0.773 on the seed-1 corpus (docs/results.md).
   SpottingDecision decision = SpottingDecision::kNetwork;
   PhaseNetworkOptions network;  ///< used when decision == kNetwork
@@ -111,7 +117,7 @@ struct SpottingOptions {
   /// row each for observed_extension and observed_speed.
   int feature_dim() const {
     return 6 + (observed_hand ? 3 : 0) + (observed_velocity ? 3 : 0) +
-           (observed_extension ? 1 : 0) + (observed_speed ? 1 : 0);
+           (observed_extension ? 1 : 0) + (observed_speed ? 1 : 0) + (observed_lookahead ? 3 : 0);
   }
   /// Gaussians per state of class `c`'s HMM: class_components[c], or `components` when 0.
   int components_of(Phase c) const {
@@ -230,7 +236,10 @@ class FeatureWindow {
   /// first 3 extra rows (needs extra_dim >= 3), with `extra_speed` the norm of the first 3 extra
   /// velocity rows (needs extra_velocity_dim >= 3), one row each.
   FeatureWindow(double model_fps, int window_frames, int extra_dim = 0, int extra_velocity_dim = 0,
-                bool extra_norm = false, bool extra_speed = false);
+                bool extra_norm = false, bool extra_speed = false, bool lookahead = false);
+  /// With `lookahead` the window ends one model frame before the newest sample and the forward
+  /// velocities of the first extra_velocity_dim extra rows follow as the last rows.
+  bool lookahead() const { return lookahead_; }
   void Reset();
   /// Appends one stage-1 position (arm frame, metres) and the extra rows. Times must increase; a
   /// time that does not (a repeated frame) and non-finite values are ignored.
@@ -257,6 +266,7 @@ class FeatureWindow {
   int extra_velocity_dim_;
   bool extra_norm_;
   bool extra_speed_;
+  bool lookahead_;
   // The history, a ring of size_ samples from head_: grows to its steady size once, then Push
   // allocates nothing.
   std::vector<Sample> ring_;

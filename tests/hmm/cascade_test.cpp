@@ -228,7 +228,8 @@ TEST(Cascade, DecisionIsAboutTheFrameDecisionLagEarlier) {
   auto stage2 = std::make_shared<const SpottingModel>(
       LoadSpottingModel(POINTING_SOURCE_DIR "/models/spotting.yml"));
   ASSERT_EQ(stage2->options().decision, SpottingDecision::kNetwork);
-  for (double lag_s : {0.0, 0.2}) {
+  ASSERT_TRUE(stage2->options().observed_lookahead);  // one model frame of the lag
+  for (double lag_s : {0.1, 0.2, 0.3}) {
     CascadeOptions options;
     options.decision_lag_s = lag_s;
     Cascade c(stage1, stage2, options);
@@ -238,18 +239,21 @@ TEST(Cascade, DecisionIsAboutTheFrameDecisionLagEarlier) {
       BodyFrame f = Person(t, Eigen::Vector3d(-0.25 - 0.01 * i, -0.2, 2.5));
       if (i == 20) f.right_hand_camera.reset();  // carried: the phase still steps
       const CascadeOutput out = c.Process(f);
-      // Filter steps so far: one per tick from the first full window on.
-      const int steps = i - window + 1;
+      // Filter steps so far: one per tick from the first full window on (one frame later with
+      // lookahead), each about the tick before.
+      const int steps = i - window;
       if (steps <= 0) {
         EXPECT_DOUBLE_EQ(out.phase_time_s, t) << i;
         continue;
       }
-      const int back = std::min(steps - 1, static_cast<int>(std::lround(lag_s * 10)));
+      const int back = 1 + std::min(steps - 1, static_cast<int>(std::lround(lag_s * 10)) - 1);
       EXPECT_NEAR(out.phase_time_s, t - 0.1 * back, 1e-9) << "lag " << lag_s << " frame " << i;
     }
   }
   CascadeOptions bad;
   bad.decision_lag_s = -0.1;
+  EXPECT_THROW(Cascade(stage1, stage2, bad), std::invalid_argument);
+  bad.decision_lag_s = 0.0;  // less than the lookahead's one model frame
   EXPECT_THROW(Cascade(stage1, stage2, bad), std::invalid_argument);
 }
 

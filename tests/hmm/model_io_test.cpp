@@ -116,6 +116,7 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
 
   const auto windows = RandomWindows(13, 5);
   SpottingOptions so;  // 13 features: the observed hand, its velocity and its speed
+  so.observed_lookahead = false;
   so.log_prior = {-0.5, -1.5, -1.0};
   so.max_iterations = 3;
   const SpottingModel s = SpottingModel::Train(windows, so);
@@ -195,6 +196,7 @@ TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {
   const auto windows = RandomWindows(9, 7);
   SpottingOptions so;
   so.observed_velocity = false;
+  so.observed_lookahead = false;
   so.observed_speed = false;
   so.max_iterations = 2;
   SaveSpottingModel(dir_ / "nine.yml", SpottingModel::Train(windows, so));
@@ -224,6 +226,7 @@ TEST_F(ModelIo, SpottingClassComponentsAndExtraRowsRoundTrip) {
   SpottingOptions so;
   so.observed_extension = true;
   so.observed_speed = true;
+  so.observed_lookahead = false;
   so.class_components = {4, 0, 3};
   so.max_iterations = 2;
   ASSERT_EQ(so.feature_dim(), 14);
@@ -265,13 +268,14 @@ TEST_F(ModelIo, SpottingFileWithoutTheSeventhSessionKeysIsTheOldModel) {
   const auto windows = RandomWindows(12, 13);
   SpottingOptions so;  // the sixth session's defaults
   so.observed_speed = false;
+  so.observed_lookahead = false;
   so.class_components = {0, 0, 0};
   so.max_iterations = 2;
   const SpottingModel s = SpottingModel::Train(windows, so);
   SaveSpottingModel(dir_ / "new.yml", s);
   std::string text = ReadTextFile(dir_ / "new.yml");
-  for (const char* key :
-       {"observed_extension: false\n", "observed_speed: false\n", "class_components: [2, 2, 2]\n"})
+  for (const char* key : {"observed_extension: false\n", "observed_speed: false\n",
+                          "observed_lookahead: false\n", "class_components: [2, 2, 2]\n"})
     text = Replace(text, key, "");
   WriteFileAtomically(dir_ / "old.yml", text);
   const SpottingModel old = LoadSpottingModel(dir_ / "old.yml");
@@ -283,6 +287,36 @@ TEST_F(ModelIo, SpottingFileWithoutTheSeventhSessionKeysIsTheOldModel) {
   const auto a = s.LogLikelihoods(windows[2][1]);
   const auto b = old.LogLikelihoods(windows[2][1]);
   for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
+}
+
+// The lookahead rows (ninth session) round-trip by name; the flag without the velocity rows is
+// refused by key.
+TEST_F(ModelIo, SpottingLookaheadRoundTrips) {
+  const auto windows = RandomWindows(16, 17);
+  SpottingOptions so;  // the ninth session's defaults: 16 features
+  so.max_iterations = 2;
+  ASSERT_EQ(so.feature_dim(), 16);
+  const SpottingModel s = SpottingModel::Train(windows, so);
+  SaveSpottingModel(dir_ / "la.yml", s);
+  const std::string text = ReadTextFile(dir_ / "la.yml");
+  EXPECT_NE(text.find("hand_speed_mps, hand_v_ahead_outward_mps, hand_v_ahead_up_mps, "
+                      "hand_v_ahead_forward_mps]"),
+            std::string::npos);
+  const SpottingModel s2 = LoadSpottingModel(dir_ / "la.yml");
+  EXPECT_TRUE(s2.options().observed_lookahead);
+  EXPECT_EQ(s2.options().feature_dim(), 16);
+  const auto a = s.LogLikelihoods(windows[1][2]);
+  const auto b = s2.LogLikelihoods(windows[1][2]);
+  for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
+  WriteFileAtomically(dir_ / "bad.yml",
+                      Replace(Replace(text, "observed_velocity: true", "observed_velocity: false"),
+                              "observed_speed: true", "observed_speed: false"));
+  try {
+    LoadSpottingModel(dir_ / "bad.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "observed_lookahead");
+  }
 }
 
 // The shipped models/spotting.yml (written before the seventh session's keys) still loads.

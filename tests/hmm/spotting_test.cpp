@@ -61,6 +61,33 @@ TEST(FeatureWindow, ExtraVelocityRowsAreTheFiniteDifferenceOfTheExtraRows) {
   EXPECT_THROW(FeatureWindow(10.0, 5, 2, 3), std::invalid_argument);
 }
 
+// A lookahead window is the plain window of one model frame earlier, plus the observed hand's
+// velocity over the next model frame: column i's forward rows are column i + 1's backward rows,
+// and the newest column's reach past the window into the newest sample.
+TEST(FeatureWindow, LookaheadRowsAreTheNextFramesVelocity) {
+  const auto other = [](double t) { return Eigen::Vector3d(std::cos(t), 0.5 * t, -0.2 * t * t); };
+  FeatureWindow ahead(10.0, 5, 3, 3, false, false, true);
+  FeatureWindow plain(10.0, 5, 3, 3);
+  std::optional<Sequence> previous_plain;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = i / 10.0;
+    ahead.Push(t, Path(t), other(t));
+    const auto a = ahead.Window();
+    if (a) {
+      ASSERT_TRUE(previous_plain.has_value()) << "a lookahead window needs one frame more";
+      ASSERT_EQ(a->rows(), 15);
+      EXPECT_EQ(a->topRows(12), *previous_plain) << "t " << t;
+      for (int c = 0; c + 1 < 5; ++c)
+        EXPECT_EQ(a->col(c).tail(3), a->col(c + 1).segment(9, 3)) << "t " << t << " col " << c;
+      const Eigen::Vector3d next = (other(t) - other(t - 0.1)) * 10.0;
+      EXPECT_LT((a->col(4).tail(3) - next).cwiseAbs().maxCoeff(), 1e-9) << "t " << t;
+    }
+    plain.Push(t, Path(t), other(t));
+    previous_plain = plain.Window();
+  }
+  EXPECT_TRUE(ahead.Window().has_value());
+}
+
 // The extension and speed rows are the norms of the observed hand (rows 6-8) and of its velocity
 // (rows 9-11) in each column, after the 12 rows that stay as they were.
 TEST(FeatureWindow, NormRowsAreTheObservedHandsExtensionAndSpeed) {
@@ -94,6 +121,7 @@ TEST(FeatureWindow, NormRowsAreTheObservedHandsExtensionAndSpeed) {
 
 TEST(SpottingOptions, ExtraRowsAndClassComponents) {
   SpottingOptions o;
+  o.observed_lookahead = false;
   o.observed_speed = false;
   o.observed_extension = true;
   EXPECT_EQ(o.feature_dim(), 13);
@@ -113,6 +141,11 @@ TEST(SpottingOptions, ExtraRowsAndClassComponents) {
 
 TEST(SpottingOptions, ObservedVelocityNeedsTheObservedHand) {
   SpottingOptions o;
+  EXPECT_EQ(o.feature_dim(), 16);  // the hand's velocity one model frame ahead
+  o.observed_velocity = false;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);  // lookahead needs the velocity rows
+  o.observed_velocity = true;
+  o.observed_lookahead = false;
   EXPECT_EQ(o.feature_dim(), 13);
   o.observed_speed = false;
   EXPECT_EQ(o.feature_dim(), 12);
@@ -129,6 +162,7 @@ TEST(SpottingModel, LogPriorShiftsTheDecision) {
   o.observed_hand = false;
   o.observed_velocity = false;
   o.observed_speed = false;
+  o.observed_lookahead = false;
   std::array<Hmm, kPhaseCount> models;
   for (int c = 0; c < 3; ++c)
     models[c] = Hmm(Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Ones(1, 1),
@@ -189,6 +223,7 @@ TEST(SpottingModel, ClassifiesSeparableWindowsAndExposesThreeLikelihoods) {
   o.observed_hand = false;  // the paper's 6 features
   o.observed_velocity = false;
   o.observed_speed = false;
+  o.observed_lookahead = false;
   const SpottingModel m = SpottingModel::Train(train, o, &s);
   for (int c = 0; c < 3; ++c) {
     EXPECT_EQ(s.windows[c], 80);
@@ -233,6 +268,7 @@ SpottingModel SeparableModel(SpottingDecision decision) {
   o.observed_hand = false;
   o.observed_velocity = false;
   o.observed_speed = false;
+  o.observed_lookahead = false;
   o.decision = decision;
   o.network.emission_weight = 1.0;
   return SpottingModel::Train(train, o);

@@ -70,8 +70,12 @@ TEST_F(TrainCli, DecisionNetworkAndPosteriorInputAreWritten) {
 
 TEST_F(TrainCli, FeatureSetsAreWritten) {
   ASSERT_EQ(Train(""), 0) << Stderr();
-  EXPECT_EQ(Written().feature_dim(), 13);  // the observed hand's speed since the seventh session
+  EXPECT_EQ(Written().feature_dim(), 16);  // one model frame ahead since the ninth session
+  EXPECT_TRUE(Written().observed_lookahead);
+  ASSERT_EQ(Train("--features observed_speed"), 0) << Stderr();
+  EXPECT_EQ(Written().feature_dim(), 13);
   EXPECT_TRUE(Written().observed_speed);
+  EXPECT_FALSE(Written().observed_lookahead);
   ASSERT_EQ(Train("--features observed_velocity --observed-extension"), 0) << Stderr();
   EXPECT_FALSE(Written().observed_speed);
   EXPECT_TRUE(Written().observed_extension);
@@ -102,8 +106,8 @@ TEST_F(TrainCli, DirectionRadiusIsWritten) {
 TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
   EXPECT_EQ(Train("--features all"), 2);
   EXPECT_EQ(Stderr(),
-            "pointing-train: --features must be paper, observed_hand, observed_velocity or "
-            "observed_speed, not 'all' (see --help)\n");
+            "pointing-train: --features must be paper, observed_hand, observed_velocity, "
+            "observed_speed or observed_lookahead, not 'all' (see --help)\n");
   EXPECT_EQ(Train("--class-components 4,2"), 2);
   EXPECT_EQ(Stderr(),
             "pointing-train: --class-components must be three integers >= 0 such as 4,2,2, not "

@@ -51,7 +51,8 @@ int Run(int argc, char** argv) {
       "features",
       po::value(&features)->default_value(
           pointing::training::FeatureSetName(options.training.spotting)),
-      "cross-validation: stage-2 features paper|observed_hand|observed_velocity|observed_speed "
+      "cross-validation: stage-2 features paper|observed_hand|observed_velocity|observed_speed|"
+      "observed_lookahead "
       "(pointing-train's flag)")(
       "window-s",
       po::value(&options.training.spotting.window_s)
@@ -84,8 +85,8 @@ int Run(int argc, char** argv) {
   if (quiet) spdlog::set_level(spdlog::level::warn);
   options.default_estimator = default_estimator;
   if (!pointing::training::SetFeatureSet(features, &options.training.spotting)) {
-    std::cerr << "pointing-eval: --features must be paper, observed_hand, observed_velocity or "
-                 "observed_speed\n";
+    std::cerr << "pointing-eval: --features must be paper, observed_hand, observed_velocity, "
+                 "observed_speed or observed_lookahead\n";
     return 2;
   }
   if (!class_components.empty()) {
