@@ -59,11 +59,10 @@ void Cascade::Reset() {
   body_.Reset();
   filter_.Reset();
   if (phase_filter_) phase_filter_->Reset();
-  window_.Reset();
+  ResetWindow();
   last_ = CascadeOutput{};
   last_hand_time_s_.reset();
   next_tick_s_.reset();
-  last_tick_time_s_.reset();
   next_body_tick_s_.reset();
   last_step_.reset();
 }
@@ -83,6 +82,18 @@ bool ModelTick(double time_s, double period_s, std::optional<double>* next_s) {
 }
 
 }  // namespace
+
+void Cascade::ResetWindow() {
+  window_.Reset();
+  last_tick_time_s_.reset();
+}
+
+double Cascade::ColumnTime(double time_s) {
+  const double about_s =
+      window_options_.observed_lookahead && last_tick_time_s_ ? *last_tick_time_s_ : time_s;
+  last_tick_time_s_ = time_s;
+  return about_s;
+}
 
 CascadeOutput Cascade::Process(const BodyFrame& frame) {
   // The body estimator's state (height filter, pointing hand) also moves at the model rate.
@@ -110,11 +121,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
     if (phase_filter_ && last_hand_time_s_ && std::isfinite(frame.time_s) &&
         ModelTick(frame.time_s, period, &next_tick_s_)) {
       // With lookahead this tick would have completed the previous tick's column.
-      const double about_s = stage2_->options().observed_lookahead && last_tick_time_s_
-                                 ? *last_tick_time_s_
-                                 : frame.time_s;
-      last_tick_time_s_ = frame.time_s;
-      out.phase = phase_filter_->Predict(nullptr, about_s);
+      out.phase = phase_filter_->Predict(nullptr, ColumnTime(frame.time_s));
       out.phase_time_s = phase_filter_->decided_time_s();
       last_.phase = out.phase;
       last_.phase_time_s = out.phase_time_s;
@@ -123,8 +130,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
         frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
       filter_.Reset();
       if (phase_filter_) phase_filter_->Reset();
-      window_.Reset();
-      last_tick_time_s_.reset();
+      ResetWindow();
       // Expired: the state was reset, so no decision or ray is held any longer (the hand may be
       // down behind the body, or the person gone).
       out.pointing_hand = Hand::kNone;
@@ -142,9 +148,8 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   if (last_hand_time_s_ && frame.time_s - *last_hand_time_s_ > options_.reset_after_s) {
     filter_.Reset();
     if (phase_filter_) phase_filter_->Reset();
-    window_.Reset();
+    ResetWindow();
     next_tick_s_.reset();
-    last_tick_time_s_.reset();
     last_step_.reset();
   }
   last_hand_time_s_ = frame.time_s;
@@ -181,10 +186,7 @@ CascadeOutput Cascade::Process(const BodyFrame& frame) {
   const Eigen::Vector3d feature_arm =
       radius * (window_options_.input == SpottingInput::kPosterior ? step.posterior_direction_arm
                                                                    : step.direction_arm);
-  // A lookahead window's newest column is about the previous tick.
-  const double column_time_s =
-      window_options_.observed_lookahead && last_tick_time_s_ ? *last_tick_time_s_ : frame.time_s;
-  last_tick_time_s_ = frame.time_s;
+  const double column_time_s = ColumnTime(frame.time_s);
   if (window_options_.observed_hand) {
     const Eigen::Vector3d observed_arm = observation_arm * radius;  // no temporary VectorXd
     window_.Push(frame.time_s, feature_arm, observed_arm);

@@ -85,6 +85,13 @@ class Cascade {
   const CascadeOptions& options() const { return options_; }
 
  private:
+  // The feature window and its tick clock back to empty.
+  void ResetWindow();
+  // The time of the frame the window's newest column is about at the model tick of frame time
+  // `time_s` (the previous tick's frame with SpottingOptions::observed_lookahead); records the
+  // tick.
+  double ColumnTime(double time_s);
+
   std::shared_ptr<const HemisphereModel> stage1_;
   std::shared_ptr<const SpottingModel> stage2_;
   CascadeOptions options_;

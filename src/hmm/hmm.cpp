@@ -60,15 +60,32 @@ Hmm::Hmm(Eigen::VectorXd initial, Eigen::MatrixXd transition,
   log_transition_ = SafeLog(transition_);
 }
 
-void Hmm::EmissionLogLikelihoodsInto(const Sequence& observations, Eigen::MatrixXd* log_b) const {
+void Hmm::EmissionLogLikelihoodsInto(const Sequence& observations, Eigen::MatrixXd* log_b,
+                                     const Workspace* reuse) const {
   POINTING_CHECK(observations.rows() == dim(), "observation dimension must equal the model's");
   POINTING_CHECK(observations.allFinite(), "observations must be finite (skip NaN frames)");
   const int n = states();
   const int t_count = static_cast<int>(observations.cols());
+  const Sequence* last = reuse != nullptr ? &reuse->last_observations : nullptr;
+  if (last != nullptr && (last->rows() != observations.rows() || reuse->last_log_b.rows() != n ||
+                          reuse->last_log_b.cols() != last->cols()))
+    last = nullptr;  // another model's shape
   log_b->resize(n, t_count);
-  for (int t = 0; t < t_count; ++t)
-    for (int j = 0; j < n; ++j)
-      (*log_b)(j, t) = emissions_[j].LogDensity(observations.col(t).data());
+  for (int t = 0; t < t_count; ++t) {
+    int hit = -1;
+    // The slide by one frame first, then the same position (the window did not move).
+    for (const int u : {t + 1, t})
+      if (last != nullptr && u < last->cols() && last->col(u) == observations.col(t)) {
+        hit = u;
+        break;
+      }
+    if (hit >= 0) {
+      log_b->col(t) = reuse->last_log_b.col(hit);
+    } else {
+      for (int j = 0; j < n; ++j)
+        (*log_b)(j, t) = emissions_[j].LogDensity(observations.col(t).data());
+    }
+  }
 }
 
 Eigen::MatrixXd Hmm::EmissionLogLikelihoods(const Sequence& observations) const {
@@ -129,32 +146,8 @@ double Hmm::LogLikelihood(const Sequence& observations) const {
 
 double Hmm::LogLikelihood(const Sequence& observations, Workspace* workspace) const {
   POINTING_CHECK(workspace != nullptr, "Hmm::LogLikelihood: null workspace");
-  POINTING_CHECK(observations.rows() == dim(), "observation dimension must equal the model's");
-  POINTING_CHECK(observations.allFinite(), "observations must be finite (skip NaN frames)");
   Workspace& w = *workspace;
-  const int n = states();
-  const int t_count = static_cast<int>(observations.cols());
-  const Sequence& last = w.last_observations;
-  const bool comparable = last.rows() == observations.rows() && w.last_log_b.rows() == n &&
-                          w.last_log_b.cols() == last.cols();
-  w.log_b.resize(n, t_count);
-  for (int t = 0; t < t_count; ++t) {
-    int hit = -1;
-    if (comparable) {
-      // The slide by one frame first, then the same position (the window did not move).
-      for (const int u : {t + 1, t})
-        if (u < last.cols() && last.col(u) == observations.col(t)) {
-          hit = u;
-          break;
-        }
-    }
-    if (hit >= 0) {
-      w.log_b.col(t) = w.last_log_b.col(hit);
-    } else {
-      for (int j = 0; j < n; ++j)
-        w.log_b(j, t) = emissions_[j].LogDensity(observations.col(t).data());
-    }
-  }
+  EmissionLogLikelihoodsInto(observations, &w.log_b, &w);
   w.last_observations = observations;
   w.last_log_b = w.log_b;
   return ForwardInto(w.log_b, &w.log_alpha);

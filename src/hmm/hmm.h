@@ -71,7 +71,9 @@ class Hmm {
 
  private:
   // The two halves of LogLikelihood into caller-owned buffers (resized only on a new shape).
-  void EmissionLogLikelihoodsInto(const Sequence& observations, Eigen::MatrixXd* log_b) const;
+  // With `reuse`, columns bit-identical to one of its last_observations take its last_log_b.
+  void EmissionLogLikelihoodsInto(const Sequence& observations, Eigen::MatrixXd* log_b,
+                                  const Workspace* reuse = nullptr) const;
   double ForwardInto(const Eigen::MatrixXd& log_b, Eigen::MatrixXd* log_alpha) const;
   Eigen::VectorXd initial_;
   Eigen::MatrixXd transition_;

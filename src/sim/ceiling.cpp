@@ -1,6 +1,5 @@
 #include "sim/ceiling.h"
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -11,8 +10,6 @@
 
 namespace pointing::sim {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 struct Sums {
   std::int64_t target_frames = 0, hits = 0, direction_frames = 0;
@@ -79,8 +76,7 @@ CeilingResult AimCeiling(const Simulator& simulator, const CeilingOptions& optio
         double best = std::numeric_limits<double>::infinity();
         for (const hmm::HemisphereState& state : grid.states()) {
           const Eigen::Vector3d mu = arm.shoulder + arm_m * (R_arm * state.direction_arm);
-          const Eigen::Vector3d a = mu - pose.face, b = *label.target_point - pose.face;
-          const double angle = std::atan2(a.cross(b).norm(), a.dot(b));
+          const double angle = direction::AngleDeg(mu - pose.face, *label.target_point - pose.face);
           if (angle < best) best = angle, best_mu = mu;
         }
       }
@@ -92,10 +88,10 @@ CeilingResult AimCeiling(const Simulator& simulator, const CeilingOptions& optio
           {"head_hand", {pose.face, arm.hand}},
           {"shoulder_hand", {arm.shoulder, arm.hand}},
           {"hmm_best_state", {pose.face, best_mu}}};
+      const bool selection = label.task == dataset::Task::kTargetSelection;
       for (const auto& [name, points] : lines) {
         const std::optional<direction::Ray> ray =
             direction::Ray::Through(points.first, points.second);
-        const bool selection = label.task == dataset::Task::kTargetSelection;
         bool hit = false;
         if (ray && selection) {
           const direction::TaskResolution resolution =
@@ -105,10 +101,7 @@ CeilingResult AimCeiling(const Simulator& simulator, const CeilingOptions& optio
         std::optional<double> error_deg;
         if (ray && label.target_point) {
           const Eigen::Vector3d to_target = *label.target_point - ray->origin;
-          if (to_target.norm() > 1e-6)
-            error_deg =
-                std::atan2(ray->direction.cross(to_target).norm(), ray->direction.dot(to_target)) /
-                kDeg;
+          if (to_target.norm() > 1e-6) error_deg = direction::AngleDeg(ray->direction, to_target);
         }
         for (const std::string& s : {session, std::string("all")}) {
           for (const std::string& c : {scale, std::string("all")}) {
