@@ -63,6 +63,11 @@ int Run(int argc, char** argv) {
       "(13: and its speed) or observed_lookahead (16: and its velocity one model frame ahead)")(
       "observed-extension", po::bool_switch(&options.spotting.observed_extension),
       "stage-2 feature: append |observed hand - shoulder| (1 row, metres)")(
+      "lookahead-frames",
+      po::value<int>(&options.spotting.lookahead_frames)
+          ->default_value(options.spotting.lookahead_frames),
+      "observed_lookahead: model frames the window looks ahead, 1..3 (3 rows each; part of the "
+      "decision lag)")(
       "direction-radius",
       po::value<double>(&options.hemisphere.direction_radius)
           ->default_value(options.hemisphere.direction_radius),

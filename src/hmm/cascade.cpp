@@ -1,5 +1,6 @@
 #include "hmm/cascade.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/check.h"
@@ -22,7 +23,7 @@ std::shared_ptr<const HemisphereModel> RequireModel(std::shared_ptr<const Hemisp
 FeatureWindow WindowFor(const SpottingOptions& o) {
   return FeatureWindow(o.model_fps, o.window_frames(), o.observed_hand ? 3 : 0,
                        o.observed_velocity ? 3 : 0, o.observed_extension, o.observed_speed,
-                       o.observed_lookahead);
+                       o.ahead_frames());
 }
 
 }  // namespace
@@ -42,12 +43,13 @@ Cascade::Cascade(std::shared_ptr<const HemisphereModel> stage1,
   POINTING_CHECK(options_.decision_lag_s >= 0 && std::isfinite(options_.decision_lag_s),
                  "CascadeOptions.decision_lag_s must be >= 0");
   if (stage2_) {
-    // decision_lag_s is the whole delay: a lookahead window gives one model frame of it.
-    const int ahead = stage2_->options().observed_lookahead ? 1 : 0;
+    // decision_lag_s is the whole delay: a lookahead window gives its frames of it.
+    const int ahead = stage2_->options().ahead_frames();
     const int lag =
         static_cast<int>(std::lround(options_.decision_lag_s * stage2_->options().model_fps));
     POINTING_CHECK(lag >= ahead,
-                   "CascadeOptions.decision_lag_s must be at least one model frame (" +
+                   "CascadeOptions.decision_lag_s must be at least the model's lookahead_frames (" +
+                       std::to_string(ahead) + " x " +
                        std::to_string(1.0 / stage2_->options().model_fps) +
                        " s) for a model with observed_lookahead");
     if (stage2_->options().decision == SpottingDecision::kNetwork)
@@ -85,13 +87,19 @@ bool ModelTick(double time_s, double period_s, std::optional<double>* next_s) {
 
 void Cascade::ResetWindow() {
   window_.Reset();
-  last_tick_time_s_.reset();
+  tick_count_ = 0;
 }
 
 double Cascade::ColumnTime(double time_s) {
-  const double about_s =
-      window_options_.observed_lookahead && last_tick_time_s_ ? *last_tick_time_s_ : time_s;
-  last_tick_time_s_ = time_s;
+  // The window's newest column is `ahead` ticks old (the oldest tick recorded while fewer).
+  const int ahead = window_options_.ahead_frames();
+  if (ahead == 0) return time_s;
+  const double about_s = tick_count_ == 0 ? time_s : tick_times_s_[0];
+  if (tick_count_ == ahead) {
+    std::copy(tick_times_s_.begin() + 1, tick_times_s_.begin() + ahead, tick_times_s_.begin());
+    --tick_count_;
+  }
+  tick_times_s_[tick_count_++] = time_s;
   return about_s;
 }
 

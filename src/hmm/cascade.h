@@ -39,8 +39,8 @@ struct CascadeOptions {
   /// window stays in the cascade's own buffer and a frame allocates nothing (the onboard chain).
   bool output_window = true;
   /// Decide the phase this long after the frame it is about, seconds, rounded to whole model
-  /// frames: a model with SpottingOptions::observed_lookahead takes one model frame of it (its
-  /// window reaches one frame past the frame it is about; then it must be >= 1 frame), the
+  /// frames: a model with SpottingOptions::observed_lookahead takes its lookahead_frames of it
+  /// (its window reaches that far past the frame it is about; then it must be at least that), the
   /// network decision's fixed-lag smoother (PhaseFilter) the rest. 0 = filtering: the phase of
   /// the newest frame. CascadeOutput::phase_time_s says which frame a decision is about.
   double decision_lag_s = 0.2;
@@ -67,8 +67,9 @@ struct CascadeOutput {
   /// The feature_dim x window_frames features scored on this frame (training reads them);
   /// nullopt on frames between model-rate ticks, and always with output_window off.
   std::optional<Sequence> window;
-  /// Time of the frame the window's newest column is about: time_s, or the previous model tick's
-  /// frame with SpottingOptions::observed_lookahead (set with `window`).
+  /// Time of the frame the window's newest column is about: time_s, or with
+  /// SpottingOptions::observed_lookahead the frame of the model tick lookahead_frames back (set
+  /// with `window`).
   double window_time_s = 0.0;
 };
 
@@ -88,8 +89,8 @@ class Cascade {
   // The feature window and its tick clock back to empty.
   void ResetWindow();
   // The time of the frame the window's newest column is about at the model tick of frame time
-  // `time_s` (the previous tick's frame with SpottingOptions::observed_lookahead); records the
-  // tick.
+  // `time_s` (with SpottingOptions::observed_lookahead the tick lookahead_frames back); records
+  // the tick.
   double ColumnTime(double time_s);
 
   std::shared_ptr<const HemisphereModel> stage1_;
@@ -104,8 +105,10 @@ class Cascade {
   SpottingOptions window_options_;
   CascadeOutput last_;
   std::optional<double> last_hand_time_s_;
-  std::optional<double> next_tick_s_;       // model clock of stages 1 and 2
-  std::optional<double> last_tick_time_s_;  // the previous tick's frame time (lookahead windows)
+  std::optional<double> next_tick_s_;  // model clock of stages 1 and 2
+  // The frame times of the last (at most lookahead_frames) model ticks, oldest first.
+  std::array<double, SpottingOptions::kMaxLookaheadFrames> tick_times_s_{};
+  int tick_count_ = 0;
   std::optional<double> next_body_tick_s_;  // model clock of the body estimator's state
   std::optional<HemisphereFilter::Step> last_step_;
 };

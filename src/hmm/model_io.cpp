@@ -383,16 +383,19 @@ void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& m
     for (const char* f : {"hand_v_outward_mps", "hand_v_up_mps", "hand_v_forward_mps"}) e << f;
   if (o.observed_extension) e << "hand_extension_m";
   if (o.observed_speed) e << "hand_speed_mps";
-  if (o.observed_lookahead)
-    for (const char* f :
-         {"hand_v_ahead_outward_mps", "hand_v_ahead_up_mps", "hand_v_ahead_forward_mps"})
-      e << f;
+  // hand_v_ahead_* is the next frame's velocity, hand_v_ahead<k>_* the k-th frame's.
+  for (int k = 1; k <= o.ahead_frames(); ++k) {
+    const std::string ahead = k == 1 ? "hand_v_ahead_" : "hand_v_ahead" + std::to_string(k) + "_";
+    for (const char* axis : {"outward_mps", "up_mps", "forward_mps"}) e << ahead + axis;
+  }
   e << YAML::EndSeq;
   e << YAML::Key << "observed_hand" << YAML::Value << o.observed_hand;
   e << YAML::Key << "observed_velocity" << YAML::Value << o.observed_velocity;
   e << YAML::Key << "observed_extension" << YAML::Value << o.observed_extension;
   e << YAML::Key << "observed_speed" << YAML::Value << o.observed_speed;
   e << YAML::Key << "observed_lookahead" << YAML::Value << o.observed_lookahead;
+  if (o.observed_lookahead && o.lookahead_frames != 1)
+    e << YAML::Key << "lookahead_frames" << YAML::Value << o.lookahead_frames;
   e << YAML::Key << "class_components" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int c = 0; c < kPhaseCount; ++c) e << o.components_of(static_cast<Phase>(c));
   e << YAML::EndSeq;
@@ -474,6 +477,13 @@ SpottingModel LoadSpottingModel(const std::filesystem::path& path) {
   o.observed_lookahead = flag("observed_lookahead");  // absent before the ninth session
   if (o.observed_lookahead && !o.observed_velocity)
     r.Fail("observed_lookahead", "needs observed_velocity: true");
+  if (root["lookahead_frames"]) {  // absent = 1 (written only when it differs)
+    if (!o.observed_lookahead) r.Fail("lookahead_frames", "needs observed_lookahead: true");
+    o.lookahead_frames = r.Int(root["lookahead_frames"], "lookahead_frames");
+    if (o.lookahead_frames < 1 || o.lookahead_frames > SpottingOptions::kMaxLookaheadFrames)
+      r.Fail("lookahead_frames",
+             "expected 1.." + std::to_string(SpottingOptions::kMaxLookaheadFrames));
+  }
   const Eigen::VectorXd prior = r.Vector(r.Get(root, "log_prior", ""), "log_prior", kPhaseCount);
   for (int c = 0; c < kPhaseCount; ++c) o.log_prior[c] = prior(c);
   o.model_fps = r.Double(r.Get(root, "model_fps", ""), "model_fps");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "common/check.h"
 
@@ -44,6 +45,9 @@ void SpottingOptions::Validate() const {
                  "SpottingOptions.observed_speed needs observed_velocity");
   POINTING_CHECK(observed_velocity || !observed_lookahead,
                  "SpottingOptions.observed_lookahead needs observed_velocity");
+  POINTING_CHECK(
+      lookahead_frames >= 1 && lookahead_frames <= kMaxLookaheadFrames,
+      "SpottingOptions.lookahead_frames must be in 1.." + std::to_string(kMaxLookaheadFrames));
   for (double p : log_prior)
     POINTING_CHECK(std::isfinite(p), "SpottingOptions.log_prior must be finite");
   for (int c = 0; c < kPhaseCount; ++c) {
@@ -282,14 +286,14 @@ Phase SpottingModel::Classify(const std::array<double, kPhaseCount>& log_likelih
 
 FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim,
                              int extra_velocity_dim, bool extra_norm, bool extra_speed,
-                             bool lookahead)
+                             int lookahead_frames)
     : model_fps_(model_fps),
       window_frames_(window_frames),
       extra_dim_(extra_dim),
       extra_velocity_dim_(extra_velocity_dim),
       extra_norm_(extra_norm),
       extra_speed_(extra_speed),
-      lookahead_(lookahead) {
+      lookahead_(lookahead_frames) {
   POINTING_CHECK(model_fps > 0 && window_frames >= 1 && extra_dim >= 0 && extra_velocity_dim >= 0 &&
                      extra_velocity_dim <= extra_dim,
                  "FeatureWindow needs fps > 0, frames >= 1 and 0 <= extra_velocity_dim <= "
@@ -297,6 +301,7 @@ FeatureWindow::FeatureWindow(double model_fps, int window_frames, int extra_dim,
   POINTING_CHECK(!extra_norm || extra_dim >= 3, "FeatureWindow: extra_norm needs extra_dim >= 3");
   POINTING_CHECK(!extra_speed || extra_velocity_dim >= 3,
                  "FeatureWindow: extra_speed needs extra_velocity_dim >= 3");
+  POINTING_CHECK(lookahead_frames >= 0, "FeatureWindow: lookahead_frames must be >= 0");
 }
 
 void FeatureWindow::Reset() { head_ = size_ = 0; }
@@ -317,7 +322,7 @@ void FeatureWindow::Push(double time_s, const Eigen::Vector3d& position_arm,
   sample.second.resize(3 + extra_dim_);
   sample.second << position_arm, extra;
   // Keep what the window needs (window_frames + 1 samples back) plus one bracketing sample.
-  const double span = (window_frames_ + 1 + (lookahead_ ? 1 : 0)) / model_fps_;
+  const double span = (window_frames_ + 1 + lookahead_) / model_fps_;
   while (size_ > 2 && At(1).first <= time_s - span) head_ = (head_ + 1) % ring_.size(), --size_;
 }
 
@@ -331,7 +336,7 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
   POINTING_CHECK(out != nullptr, "FeatureWindow::WindowInto: null output");
   if (size_ == 0) return false;
   const int n = window_frames_;
-  const int ahead = lookahead_ ? 1 : 0;
+  const int ahead = lookahead_;
   const double t_end = At(size_ - 1).first;
   const double dt = 1.0 / model_fps_;
   const double t_start = t_end - (n + ahead) * dt;
@@ -371,9 +376,9 @@ bool FeatureWindow::WindowInto(Sequence* out) const {
     int row = base;
     if (extra_norm_) features(row++, i) = features.col(i).segment<3>(6).norm();
     if (extra_speed_) features(row++, i) = features.col(i).segment<3>(6 + extra_dim_).norm();
-    if (ahead > 0)
+    for (int k = 1; k <= ahead; ++k, row += v)
       features.col(i).segment(row, v) =
-          (p.col(i + 2).segment(3, v) - p.col(i + 1).segment(3, v)) * model_fps_;
+          (p.col(i + 1 + k).segment(3, v) - p.col(i + k).segment(3, v)) * model_fps_;
   }
   return true;
 }

@@ -109,6 +109,12 @@ struct SpottingOptions {
   /// is about a frame one model frame older (CascadeOptions::decision_lag_s counts on top).
   /// Needs observed_velocity.
   bool observed_lookahead = true;
+  /// Model frames observed_lookahead looks ahead, 1..kMaxLookaheadFrames: the window ends this
+  /// many model frames before the newest sample and each column gets the velocities over each of
+  /// the next this many frames (3 rows per frame, nearest first). Each frame is part of
+  /// CascadeOptions::decision_lag_s. 1: the ninth session's shipped models.
+  int lookahead_frames = 1;
+  static constexpr int kMaxLookaheadFrames = 3;
   /// kNetwork by default: PRR 0.747 -> 0.773 on the seed-1 corpus (docs/results.md).
   SpottingDecision decision = SpottingDecision::kNetwork;
   PhaseNetworkOptions network;  ///< used when decision == kNetwork
@@ -117,8 +123,10 @@ struct SpottingOptions {
   /// row each for observed_extension and observed_speed.
   int feature_dim() const {
     return 6 + (observed_hand ? 3 : 0) + (observed_velocity ? 3 : 0) +
-           (observed_extension ? 1 : 0) + (observed_speed ? 1 : 0) + (observed_lookahead ? 3 : 0);
+           (observed_extension ? 1 : 0) + (observed_speed ? 1 : 0) + 3 * ahead_frames();
   }
+  /// Model frames the window looks ahead: lookahead_frames with observed_lookahead, else 0.
+  int ahead_frames() const { return observed_lookahead ? lookahead_frames : 0; }
   /// Gaussians per state of class `c`'s HMM: class_components[c], or `components` when 0.
   int components_of(Phase c) const {
     const int k = class_components[static_cast<int>(c)];
@@ -236,10 +244,11 @@ class FeatureWindow {
   /// first 3 extra rows (needs extra_dim >= 3), with `extra_speed` the norm of the first 3 extra
   /// velocity rows (needs extra_velocity_dim >= 3), one row each.
   FeatureWindow(double model_fps, int window_frames, int extra_dim = 0, int extra_velocity_dim = 0,
-                bool extra_norm = false, bool extra_speed = false, bool lookahead = false);
-  /// With `lookahead` the window ends one model frame before the newest sample and the forward
-  /// velocities of the first extra_velocity_dim extra rows follow as the last rows.
-  bool lookahead() const { return lookahead_; }
+                bool extra_norm = false, bool extra_speed = false, int lookahead_frames = 0);
+  /// With `lookahead_frames` k > 0 the window ends k model frames before the newest sample and
+  /// the forward velocities of the first extra_velocity_dim extra rows over each of the next k
+  /// frames follow as the last rows (nearest frame first).
+  int lookahead_frames() const { return lookahead_; }
   void Reset();
   /// Appends one stage-1 position (arm frame, metres) and the extra rows. Times must increase; a
   /// time that does not (a repeated frame) and non-finite values are ignored.
@@ -266,7 +275,7 @@ class FeatureWindow {
   int extra_velocity_dim_;
   bool extra_norm_;
   bool extra_speed_;
-  bool lookahead_;
+  int lookahead_;  // model frames
   // The history, a ring of size_ samples from head_: grows to its steady size once, then Push
   // allocates nothing.
   std::vector<Sample> ring_;

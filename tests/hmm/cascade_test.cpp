@@ -257,6 +257,26 @@ TEST(Cascade, DecisionIsAboutTheFrameDecisionLagEarlier) {
   EXPECT_THROW(Cascade(stage1, stage2, bad), std::invalid_argument);
 }
 
+// A window that looks k model frames ahead is about the frame k ticks back.
+TEST(Cascade, LookaheadWindowIsAboutTheFrameItsFramesBack) {
+  auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());
+  for (int k : {1, 2, 3}) {
+    SpottingOptions window;
+    window.lookahead_frames = k;
+    Cascade c(stage1, nullptr, {}, window);
+    int windows = 0;
+    for (int i = 0; i < 20; ++i) {
+      const double t = 0.1 * i;
+      const CascadeOutput out = c.Process(Person(t, Eigen::Vector3d(-0.3, 0.1 - 0.01 * i, 2.7)));
+      if (!out.window) continue;
+      ++windows;
+      EXPECT_NEAR(out.window_time_s, t - 0.1 * k, 1e-9) << "k " << k << " frame " << i;
+      EXPECT_EQ(out.window->rows(), 13 + 3 * k);
+    }
+    EXPECT_EQ(windows, 20 - window.window_frames() - k) << "k " << k;
+  }
+}
+
 // A 10 frames/s camera's timestamps jitter (here +-20 ms): every frame is still a model tick.
 TEST(Cascade, TimestampJitterAtTheModelRateSkipsNoTick) {
   auto stage1 = std::make_shared<const HemisphereModel>(HemisphereModel::Prior());

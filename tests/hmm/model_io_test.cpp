@@ -319,6 +319,39 @@ TEST_F(ModelIo, SpottingLookaheadRoundTrips) {
   }
 }
 
+// lookahead_frames is written only when it is not 1, names its rows, and is range-checked.
+TEST_F(ModelIo, SpottingLookaheadFramesRoundTrip) {
+  SpottingOptions so;
+  so.max_iterations = 2;
+  so.lookahead_frames = 2;
+  ASSERT_EQ(so.feature_dim(), 19);
+  const auto windows = RandomWindows(19, 23);
+  const SpottingModel s = SpottingModel::Train(windows, so);
+  SaveSpottingModel(dir_ / "la2.yml", s);
+  const std::string text = ReadTextFile(dir_ / "la2.yml");
+  EXPECT_NE(text.find("hand_v_ahead_forward_mps, hand_v_ahead2_outward_mps, hand_v_ahead2_up_mps, "
+                      "hand_v_ahead2_forward_mps]"),
+            std::string::npos);
+  EXPECT_NE(text.find("lookahead_frames: 2"), std::string::npos);
+  const SpottingModel s2 = LoadSpottingModel(dir_ / "la2.yml");
+  EXPECT_EQ(s2.options().lookahead_frames, 2);
+  EXPECT_EQ(s2.options().feature_dim(), 19);
+  const auto a = s.LogLikelihoods(windows[2][1]);
+  const auto b = s2.LogLikelihoods(windows[2][1]);
+  for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
+  WriteFileAtomically(dir_ / "bad.yml",
+                      Replace(text, "lookahead_frames: 2", "lookahead_frames: 4"));
+  try {
+    LoadSpottingModel(dir_ / "bad.yml");
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.where(), "lookahead_frames");
+  }
+  so.lookahead_frames = 1;
+  SaveSpottingModel(dir_ / "la1.yml", SpottingModel::Train(RandomWindows(16, 23), so));
+  EXPECT_EQ(ReadTextFile(dir_ / "la1.yml").find("lookahead_frames"), std::string::npos);
+}
+
 // The shipped models/spotting.yml (written before the seventh session's keys) still loads.
 TEST_F(ModelIo, ShippedSpottingModelLoads) {
   const fs::path shipped = fs::path(POINTING_SOURCE_DIR) / "models" / kSpottingFile;

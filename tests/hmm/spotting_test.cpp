@@ -88,6 +88,32 @@ TEST(FeatureWindow, LookaheadRowsAreTheNextFramesVelocity) {
   EXPECT_TRUE(ahead.Window().has_value());
 }
 
+// Two frames ahead: the window is the one-frame lookahead window of the previous frame, plus the
+// velocity over the frame after its next.
+TEST(FeatureWindow, TwoFrameLookaheadAddsTheFrameAfterNext) {
+  const auto other = [](double t) { return Eigen::Vector3d(std::sin(t), 0.3 * t * t, -0.1 * t); };
+  FeatureWindow two(10.0, 5, 3, 3, false, false, 2);
+  FeatureWindow one(10.0, 5, 3, 3, false, false, 1);
+  EXPECT_EQ(two.lookahead_frames(), 2);
+  std::optional<Sequence> previous_one;
+  int full = 0;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = i / 10.0;
+    two.Push(t, Path(t), other(t));
+    if (const auto a = two.Window()) {
+      ++full;
+      ASSERT_TRUE(previous_one.has_value()) << "two frames ahead need one frame more than one";
+      ASSERT_EQ(a->rows(), 18);
+      EXPECT_EQ(a->topRows(15), *previous_one) << "t " << t;
+      const Eigen::Vector3d after_next = (other(t) - other(t - 0.1)) * 10.0;
+      EXPECT_LT((a->col(4).tail(3) - after_next).cwiseAbs().maxCoeff(), 1e-9) << "t " << t;
+    }
+    one.Push(t, Path(t), other(t));
+    previous_one = one.Window();
+  }
+  EXPECT_EQ(full, 21 - 7);  // 21 pushes; the first window needs 5 + 1 back + 2 ahead samples
+}
+
 // The extension and speed rows are the norms of the observed hand (rows 6-8) and of its velocity
 // (rows 9-11) in each column, after the 12 rows that stay as they were.
 TEST(FeatureWindow, NormRowsAreTheObservedHandsExtensionAndSpeed) {

@@ -48,6 +48,10 @@ int Run(int argc, char** argv) {
       "cross-validation: stage-1 direction sphere, arm lengths (pointing-train's flag)")(
       "observed-extension", po::bool_switch(&options.training.spotting.observed_extension),
       "cross-validation: stage-2 feature |observed hand - shoulder| (pointing-train's flag)")(
+      "lookahead-frames",
+      po::value(&options.training.spotting.lookahead_frames)
+          ->default_value(options.training.spotting.lookahead_frames),
+      "cross-validation: model frames observed_lookahead looks ahead (pointing-train's flag)")(
       "features",
       po::value(&features)->default_value(
           pointing::training::FeatureSetName(options.training.spotting)),
