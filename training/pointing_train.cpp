@@ -84,6 +84,10 @@ int Run(int argc, char** argv) {
       po::value<double>(&options.spotting.network.emission_weight)
           ->default_value(options.spotting.network.emission_weight),
       "network decision: weight of the per-frame emission log-densities")(
+      "switch-floor",
+      po::value<double>(&options.spotting.network.switch_floor)
+          ->default_value(options.spotting.network.switch_floor),
+      "network decision: floor added to every class switch probability, [0, 1)")(
       "max-windows",
       po::value<int>(&options.max_windows_per_class)->default_value(options.max_windows_per_class),
       "stage-2 training windows per class at most (0 = all)")(

@@ -103,6 +103,17 @@ TEST_F(TrainCli, DirectionRadiusIsWritten) {
   EXPECT_EQ(Train("--direction-radius 0.2"), 2);
 }
 
+TEST_F(TrainCli, LookaheadFramesAndSwitchFloorAreWritten) {
+  ASSERT_EQ(Train("--lookahead-frames 2 --switch-floor 0.05"), 0) << Stderr();
+  const hmm::SpottingOptions o = Written();
+  EXPECT_EQ(o.lookahead_frames, 2);
+  EXPECT_EQ(o.feature_dim(), 19);
+  EXPECT_DOUBLE_EQ(o.network.switch_floor, 0.05);
+  EXPECT_EQ(Train("--lookahead-frames 4"), 2);
+  EXPECT_NE(Stderr().find("lookahead_frames must be in 1..3"), std::string::npos) << Stderr();
+  EXPECT_EQ(Train("--switch-floor 1"), 2);
+}
+
 TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
   EXPECT_EQ(Train("--features all"), 2);
   EXPECT_EQ(Stderr(),

@@ -66,6 +66,13 @@ int Run(int argc, char** argv) {
       po::value(&options.training.spotting.network.emission_weight)
           ->default_value(options.training.spotting.network.emission_weight),
       "cross-validation: network decision's emission weight (pointing-train's flag)")(
+      "switch-floor",
+      po::value(&options.training.spotting.network.switch_floor)
+          ->default_value(options.training.spotting.network.switch_floor),
+      "cross-validation: network decision's class-switch floor (pointing-train's flag)")(
+      "all-windows",
+      "cross-validation: train stage 2 on every window labelled by its newest column's frame, not "
+      "only whole segments (pointing-train's flag)")(
       "max-windows",
       po::value(&options.training.max_windows_per_class)
           ->default_value(options.training.max_windows_per_class),
@@ -87,6 +94,7 @@ int Run(int argc, char** argv) {
     return 2;
   }
   if (quiet) spdlog::set_level(spdlog::level::warn);
+  if (vm.count("all-windows")) options.training.whole_windows_only = false;
   options.default_estimator = default_estimator;
   if (!pointing::training::SetFeatureSet(features, &options.training.spotting)) {
     std::cerr << "pointing-eval: --features must be paper, observed_hand, observed_velocity, "
