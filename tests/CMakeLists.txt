@@ -13,7 +13,7 @@ function(pointing_add_test name)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
 
-foreach(module common dataset capture detect track hmm direction sepo pipeline sim training eval e2e reliability)
+foreach(module common dataset capture detect track hmm direction sepo pipeline sim training eval e2e reliability scripts)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
