@@ -30,6 +30,17 @@ std::array<std::vector<Sequence>, kPhaseCount> RandomWindows(int dim, std::uint6
   return windows;
 }
 
+// The FileError key `load(path)` names, or "(no error)" when it loads.
+template <typename Load>
+std::string WhereLoadFails(Load load, const fs::path& path) {
+  try {
+    load(path);
+  } catch (const FileError& e) {
+    return e.where();
+  }
+  return "(no error)";
+}
+
 class ModelIo : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -147,23 +158,14 @@ TEST_F(ModelIo, HemisphereAndSpottingRoundTrip) {
   std::string net_text = ReadTextFile(dir_ / "net.yml");
   net_text = std::regex_replace(net_text, std::regex("- \\[0\\.2[^\\]]*\\]"), "- [0.2, 0, 0.9]");
   WriteFileAtomically(dir_ / "badnet.yml", net_text);
-  try {
-    LoadSpottingModel(dir_ / "badnet.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "network.switch_probability[1]");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadSpottingModel, dir_ / "badnet.yml"),
+            "network.switch_probability[1]");
 
   // A spotting file with a broken class names the class path.
   std::string text = ReadTextFile(dir_ / kSpottingFile);
   text = std::regex_replace(text, std::regex("move_to:"), "moveto:");
   WriteFileAtomically(dir_ / "bad.yml", text);
-  try {
-    LoadSpottingModel(dir_ / "bad.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "classes.move_to");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadSpottingModel, dir_ / "bad.yml"), "classes.move_to");
 }
 
 // direction_radius round-trips; files without it are the paper's sphere (1); a bad value is
@@ -180,12 +182,7 @@ TEST_F(ModelIo, HemisphereDirectionRadius) {
   std::string text = ReadTextFile(p);
   text = std::regex_replace(text, std::regex("direction_radius: 3"), "direction_radius: 0.1");
   WriteFileAtomically(dir_ / "bad.yml", text);
-  try {
-    LoadHemisphereModel(dir_ / "bad.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "options.direction_radius");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadHemisphereModel, dir_ / "bad.yml"), "options.direction_radius");
   o.direction_radius = 0.1;
   EXPECT_THROW(HemisphereModel::Prior(o), std::invalid_argument);
 }
@@ -211,12 +208,7 @@ TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {
   text = std::regex_replace(text, std::regex("observed_hand: true"),
                             "observed_hand: false\nobserved_velocity: true");
   WriteFileAtomically(dir_ / "contradiction.yml", text);
-  try {
-    LoadSpottingModel(dir_ / "contradiction.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "observed_velocity");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadSpottingModel, dir_ / "contradiction.yml"), "observed_velocity");
 }
 
 // Per-class Gaussians and the extension and speed rows round-trip; each class keeps its own
@@ -250,12 +242,7 @@ TEST_F(ModelIo, SpottingClassComponentsAndExtraRowsRoundTrip) {
 
   WriteFileAtomically(dir_ / "bad.yml",
                       Replace(text, "class_components: [4, 2, 3]", "class_components: [4, 2, 2]"));
-  try {
-    LoadSpottingModel(dir_ / "bad.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "class_components");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadSpottingModel, dir_ / "bad.yml"), "class_components");
   WriteFileAtomically(dir_ / "bad2.yml",
                       Replace(text, "observed_velocity: true", "observed_velocity: false"));
   EXPECT_THROW(LoadSpottingModel(dir_ / "bad2.yml"), FileError);  // speed without velocity
@@ -311,12 +298,7 @@ TEST_F(ModelIo, SpottingLookaheadRoundTrips) {
   WriteFileAtomically(dir_ / "bad.yml",
                       Replace(Replace(text, "observed_velocity: true", "observed_velocity: false"),
                               "observed_speed: true", "observed_speed: false"));
-  try {
-    LoadSpottingModel(dir_ / "bad.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "observed_lookahead");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadSpottingModel, dir_ / "bad.yml"), "observed_lookahead");
 }
 
 // lookahead_frames is written only when it is not 1, names its rows, and is range-checked.
@@ -341,12 +323,7 @@ TEST_F(ModelIo, SpottingLookaheadFramesRoundTrip) {
   for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(a[c], b[c]);
   WriteFileAtomically(dir_ / "bad.yml",
                       Replace(text, "lookahead_frames: 2", "lookahead_frames: 4"));
-  try {
-    LoadSpottingModel(dir_ / "bad.yml");
-    ADD_FAILURE() << "no error";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.where(), "lookahead_frames");
-  }
+  EXPECT_EQ(WhereLoadFails(LoadSpottingModel, dir_ / "bad.yml"), "lookahead_frames");
   so.lookahead_frames = 1;
   SaveSpottingModel(dir_ / "la1.yml", SpottingModel::Train(RandomWindows(16, 23), so));
   EXPECT_EQ(ReadTextFile(dir_ / "la1.yml").find("lookahead_frames"), std::string::npos);
