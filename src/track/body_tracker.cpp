@@ -87,6 +87,8 @@ dataset::TrackRow ToTrackRow(const BodyState& state) {
   if (state.right_hand.observed()) row.right_hand = state.right_hand.p_camera;
   row.left_shoulder = state.left_shoulder;
   row.right_shoulder = state.right_shoulder;
+  row.left_elbow = state.left_elbow;
+  row.right_elbow = state.right_elbow;
   return row;
 }
 
@@ -170,6 +172,8 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
                  "SimilarityOptions::raised_confidence_factor must be in (0, 1]");
   POINTING_CHECK(options.redetection.confirm_frames >= 0,
                  "redetection.confirm_frames must be >= 0");
+  std::string why;
+  POINTING_CHECK(options.elbows.IsValid(&why), "ElbowOptions: " + why);
   impl_ = std::make_unique<Impl>(camera, options);
 }
 
@@ -939,6 +943,23 @@ BodyState BodyTracker::Process(const FrameInput& input) {
                   options_.hands.person_faces_camera);
     state.left_shoulder = left_shoulder;
     state.right_shoulder = right_shoulder;
+    // Elbows: the body height from the head's height above the floor plane.
+    const Eigen::Vector3d up = options_.hands.floor_normal.normalized();
+    const double height_m = up.dot(state.head.p_camera - options_.hands.floor_point) /
+                            options_.elbows.head_height_ratio;
+    if (options_.elbows.enabled && height_m > 0.5) {
+      const auto elbow = [&](const PartState& hand, const Eigen::Vector3d& shoulder) {
+        std::optional<Eigen::Vector3d> p;
+        if (!hand.observed()) return p;
+        if (const auto e = EstimateElbow(camera_, &m.depth, shoulder, hand.p_camera, height_m, -up,
+                                         options_.elbows)) {
+          p = e->p_camera;
+        }
+        return p;
+      };
+      state.left_elbow = elbow(state.left_hand, left_shoulder);
+      state.right_elbow = elbow(state.right_hand, right_shoulder);
+    }
     const Eigen::Vector2d shift = camera_.Project(state.head.p_camera) - m.face_px_at_detection;
     state.person_box =
         m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));

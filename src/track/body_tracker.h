@@ -1,6 +1,7 @@
 // BodyTracker (paper section 3): automatic face and hand detection to (re)start, then three 3D
 // particle filters (head, left hand, right hand) with repulsion, a similarity check that sends a
-// failing part back to detection, and shoulders estimated from the face and the person region.
+// failing part back to detection, shoulders estimated from the face and the person region, and
+// the elbows of raised arms from the depth around them (track/elbow.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +20,7 @@
 #include "detect/hands.h"
 #include "detect/person.h"
 #include "detect/skin.h"
+#include "track/elbow.h"
 #include "track/particle_filter.h"
 
 namespace pointing::track {
@@ -190,6 +192,8 @@ struct BodyTrackerOptions {
   RepulsionOptions repulsion;
   SimilarityOptions similarity;
   ShoulderOptions shoulders;
+  /// Elbows of the reported hands from the depth around their arms (track/elbow.h).
+  ElbowOptions elbows;
   /// The filters' diffusion sigmas are per frame at this rate; frames further apart diffuse
   /// sqrt(dt * rate) times more (a random walk), at most max_diffusion_scale times, frames/s.
   double reference_fps = 30.0;
@@ -220,13 +224,15 @@ struct BodyState {
   double time_s = 0.0;
   PartState head, left_hand, right_hand;
   std::optional<Eigen::Vector3d> left_shoulder, right_shoulder;
+  /// Of a reported hand with its shoulder (ElbowOptions), metres, camera frame.
+  std::optional<Eigen::Vector3d> left_elbow, right_elbow;
   std::optional<cv::Rect> person_box;  ///< full-resolution pixels
   bool detection_ran = false;          ///< full (person + face) detection ran this frame
   bool hand_detection_ran = false;
   int person_candidates = 0;  ///< when detection ran
 };
 
-/// The tracker's output as a tracks.csv row (shoulders filled when estimated).
+/// The tracker's output as a tracks.csv row (shoulders and elbows filled when estimated).
 dataset::TrackRow ToTrackRow(const BodyState& state);
 
 struct BodyTrackerSummary {

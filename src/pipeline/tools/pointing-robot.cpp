@@ -382,6 +382,7 @@ int Run(int argc, char** argv) {
   if (keep_tracks) {
     dataset::TrackWriteOptions write;
     write.shoulders = true;
+    write.elbows = true;
     dataset::WriteTracks(vm["tracks"].as<std::string>(), tracks, write);
   }
   const auto summary = recognizer.summary();

@@ -187,6 +187,7 @@ int Run(int argc, char** argv) {
   std::filesystem::create_directories(out_dir);
   pointing::dataset::TrackWriteOptions write_options;
   write_options.shoulders = true;
+  write_options.elbows = true;
   pointing::dataset::WriteTracks(std::filesystem::path(out_dir) / "tracks.csv", rows,
                                  write_options);
   spdlog::info("{} frames -> {}/tracks.csv; {}", rows.size(), out_dir,
