@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -100,6 +101,10 @@ struct EventCounts {
   std::int64_t frames = 0;
 };
 
+/// Events one Update can emit: a phase change, a decision (target_selected or guidance) and a
+/// cursor.
+inline constexpr std::size_t kMaxEventsPerFrame = 3;
+
 class EventGenerator {
  public:
   /// @throws std::invalid_argument if the options are invalid.
@@ -110,8 +115,8 @@ class EventGenerator {
   /// @throws std::invalid_argument if time_s decreases.
   std::vector<Event> Update(const FrameState& state);
   /// The same without a FrameState copy: `ray_camera` / `task` may be null (no direction this
-  /// frame); the events are appended to `*out`. Allocates nothing once `out` has the capacity
-  /// (ids of up to 15 characters stay in std::string's own buffer).
+  /// frame); the events are appended to `*out`. Allocates nothing once `out` has room for
+  /// kMaxEventsPerFrame more (ids of up to 15 characters stay in std::string's own buffer).
   void Update(std::int64_t frame, double time_s, dataset::Phase phase,
               const direction::Ray* ray_camera, const direction::TaskResolution* task,
               std::vector<Event>* out);

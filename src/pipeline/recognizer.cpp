@@ -66,6 +66,7 @@ Recognizer::Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> prov
   if (!options_.fallback_estimator.empty() && options_.fallback_estimator != options_.estimator)
     fallback_ = direction::MakeEstimator(options_.fallback_estimator, options_.estimators);
   if (scene_.camera_pose) X_robot_camera_ = direction::RobotFromCamera(*scene_.camera_pose);
+  frame_.events.reserve(kMaxEventsPerFrame);  // the frame's events never allocate
 }
 
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
