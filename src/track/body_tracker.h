@@ -78,8 +78,10 @@ struct SimilarityOptions {
   /// A hand at least HandRedetectionOptions::front_of_face_m nearer the camera than the tracked
   /// face needs only min_confidence x this (its depth already tells it from the body and the
   /// background): raised hands score 0.09-0.12 at their blob centres on the JPEG sample at
-  /// 320x240, as its hanging hands and the floor between the legs do. 1 = the same bar.
-  double raised_confidence_factor = 0.5;
+  /// 320x240, as its hanging hands and the floor between the legs do, and its small cross-body
+  /// pointing hand 0.03 at an estimate 2 cm from its truth (skin scores 5-75 of 255 where its
+  /// depth is right). 1 = the same bar. 0.25 since the eleventh session (docs/tracking.md).
+  double raised_confidence_factor = 0.25;
   /// Consecutive failing frames before the part is given up and re-detected.
   int failure_frames = 2;
 };

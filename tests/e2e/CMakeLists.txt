@@ -1,6 +1,7 @@
 # End-to-end: the onboard process on the shipped sample, as a user runs it.
-# Label `pending`: the acceptance test of issue 6, which does not pass yet (the tracker's hands on the
-# 320x240 sample are too far off for the cascade); CI runs `ctest -LE pending` until it does.
+# Label `pending`: the acceptance test of issue 6, which does not pass yet (gesture 2's guidance lies
+# 0.58 m from its labelled floor point, against 0.5 m; docs/direction.md); CI runs
+# `ctest -LE pending` until it does.
 # Run it with `ctest -L pending`.
 if(TARGET pointing-robot)
   pointing_add_test(e2e_test SOURCES robot_sample_test.cpp LIBS pointing::dataset nlohmann_json::nlohmann_json TIMEOUT 600 LABELS pending)
