@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <span>
 #include <sstream>
+#include <tuple>
 
 #include "common/check.h"
 
@@ -108,6 +109,7 @@ struct BodyTracker::Impl {
         face(o.face),
         hands(WithFloor(o.hands, o.person)),
         persons(o.person),
+        torso(o.torso),
         parts{Part(Seeded(o.face_filter, o.seed, 0)), Part(Seeded(o.hand_filter, o.seed, 1)),
               Part(Seeded(o.hand_filter, o.seed, 2))} {
     parts[kHead].radius_m = o.likelihood.face_radius_m;
@@ -126,6 +128,7 @@ struct BodyTracker::Impl {
   detect::HandDetector hands;
   detect::PersonSegmenter persons;
   std::optional<detect::SkinModel> skin;
+  TorsoEstimator torso;
   std::array<Part, 3> parts;
   // The person region at the last full detection, and where the face was then.
   bool have_person = false;
@@ -174,6 +177,7 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
                  "redetection.confirm_frames must be >= 0");
   std::string why;
   POINTING_CHECK(options.elbows.IsValid(&why), "ElbowOptions: " + why);
+  POINTING_CHECK(options.torso.IsValid(&why), "TorsoOptions: " + why);
   impl_ = std::make_unique<Impl>(camera, options);
 }
 
@@ -938,9 +942,21 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   fill_state(kLeft, &state.left_hand);
   fill_state(kRight, &state.right_hand);
   if (state.head.observed()) {
-    const auto [left_shoulder, right_shoulder] =
+    auto [left_shoulder, right_shoulder] =
         Shoulders(state.head.p_camera, options_.shoulders, m.shoulder_half_width_m,
                   options_.hands.person_faces_camera);
+    if (options_.torso.enabled) {
+      if (const auto t =
+              m.torso.Update(camera_, &m.depth, state.head.p_camera, options_.shoulders.drop_m,
+                             m.shoulder_half_width_m, input.time_s)) {
+        spdlog::debug(
+            "frame {}: torso yaw {:.1f} deg, surface z {:.2f} m, {} samples, rms {:.3f} m",
+            input.frame, t->yaw_rad * 180.0 / M_PI, t->surface_camera.z(), t->samples, t->rms_m);
+        std::tie(left_shoulder, right_shoulder) =
+            TurnedShoulders(0.5 * (left_shoulder + right_shoulder), t->yaw_rad,
+                            m.shoulder_half_width_m, options_.hands.person_faces_camera);
+      }
+    }
     state.left_shoulder = left_shoulder;
     state.right_shoulder = right_shoulder;
     // Elbows: the body height from the head's height above the floor plane.
@@ -963,6 +979,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Eigen::Vector2d shift = camera_.Project(state.head.p_camera) - m.face_px_at_detection;
     state.person_box =
         m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
+  } else {
+    m.torso.Reset();
   }
   return state;
 }

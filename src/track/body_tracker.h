@@ -22,6 +22,7 @@
 #include "detect/skin.h"
 #include "track/elbow.h"
 #include "track/particle_filter.h"
+#include "track/torso.h"
 
 namespace pointing::track {
 
@@ -196,6 +197,8 @@ struct BodyTrackerOptions {
   ShoulderOptions shoulders;
   /// Elbows of the reported hands from the depth around their arms (track/elbow.h).
   ElbowOptions elbows;
+  /// The shoulders turn with the chest, from its depth (track/torso.h).
+  TorsoOptions torso;
   /// The filters' diffusion sigmas are per frame at this rate; frames further apart diffuse
   /// sqrt(dt * rate) times more (a random walk), at most max_diffusion_scale times, frames/s.
   double reference_fps = 30.0;

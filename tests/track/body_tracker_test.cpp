@@ -164,6 +164,57 @@ TEST_F(BodyTrackerTest, RgbdDepthImageGivesTheSameTracks) {
   }
 }
 
+TEST_F(BodyTrackerTest, TorsoTurnTurnsTheShoulderLine) {
+  // RGB-D frames whose trunk is a plane turned by 25 deg about the vertical (its camera +x side
+  // farther away): with TorsoOptions::enabled the shoulder line follows it, without it stays
+  // square to the camera's axis.
+  const double yaw = 25.0 * M_PI / 180.0;
+  for (const bool enabled : {false, true}) {
+    BodyTrackerOptions options;
+    options.torso.enabled = enabled;
+    BodyTracker tracker(Camera640(), options);
+    BodyState state;
+    for (int i = 0; i < 5; ++i) {
+      const auto frame = MakeFrame(Camera640(), photo_, Resting(), i + 1);
+      const Pose& t = frame.truth;
+      const detect::StereoCamera camera = Camera640();
+      cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
+      const double z0 = t.head.z() + 0.1, slope = std::tan(yaw);
+      for (int v = 0; v < 480; ++v) {
+        for (int u = 0; u < 640; ++u) {
+          const double k = (u + 0.5 - camera.cx) / camera.focal_px;
+          const double z = (z0 - slope * t.head.x()) / (1.0 - slope * k);  // the plane on this ray
+          const Eigen::Vector3d p = camera.Backproject(u + 0.5, v + 0.5, z);
+          if (std::abs(p.x() - t.head.x()) < 0.23 && p.y() > t.head.y() + 0.1 &&
+              p.y() < t.head.y() + 1.3) {
+            depth_mm.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(1000 * z));
+          }
+        }
+      }
+      const auto paint = [&](const Eigen::Vector3d& c, double w, double h) {
+        const Eigen::Vector2d uv = camera.Project(c);
+        const int pw = static_cast<int>(800 * w / c.z()), ph = static_cast<int>(800 * h / c.z());
+        const cv::Rect r(static_cast<int>(uv.x() - pw / 2.0), static_cast<int>(uv.y() - ph / 2.0),
+                         pw, ph);
+        depth_mm(r & cv::Rect(0, 0, 640, 480)).setTo(static_cast<int>(std::lround(1000 * c.z())));
+      };
+      paint(t.head, 0.24, 0.24);
+      paint(*t.left_hand, 0.08, 0.10);
+      paint(*t.right_hand, 0.08, 0.10);
+      FrameInput in;
+      in.frame = i;
+      in.time_s = i / 30.0;
+      in.left = frame.left;
+      in.depth_mm = depth_mm;
+      state = tracker.Process(in);
+    }
+    ASSERT_TRUE(state.left_shoulder && state.right_shoulder) << "enabled " << enabled;
+    const Eigen::Vector3d line = *state.left_shoulder - *state.right_shoulder;
+    const double turn_deg = std::atan2(line.z(), line.x()) * 180.0 / M_PI;
+    EXPECT_NEAR(turn_deg, enabled ? 25.0 : 0.0, 3.0) << "enabled " << enabled;
+  }
+}
+
 TEST_F(BodyTrackerTest, NoPersonMissingDepthAndNoiseGiveNotObserved) {
   BodyTracker tracker(Camera640());
   cv::Mat grey(480, 640, CV_8UC3, cv::Scalar(100, 100, 100));
