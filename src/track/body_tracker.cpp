@@ -7,7 +7,6 @@
 #include <opencv2/imgproc.hpp>
 #include <span>
 #include <sstream>
-#include <tuple>
 
 #include "common/check.h"
 
@@ -200,14 +199,13 @@ void BodyTracker::Reset() {
 
 namespace {
 
-/// Shoulder joint centres (left, right) placed from the face (paper: "using the face").
+/// Shoulder joint centres (left, right) placed from the face (paper: "using the face"), the pair
+/// turned by the trunk's yaw_rad (0 = square to the camera's axis; track/torso.h).
 std::pair<Eigen::Vector3d, Eigen::Vector3d> Shoulders(const Eigen::Vector3d& face,
                                                       const ShoulderOptions& o, double half_width_m,
-                                                      bool faces_camera) {
-  const double side = faces_camera ? 1.0 : -1.0;
+                                                      bool faces_camera, double yaw_rad = 0.0) {
   const Eigen::Vector3d centre = face + Eigen::Vector3d(0.0, o.drop_m, o.depth_offset_m);
-  return {centre + Eigen::Vector3d(side * half_width_m, 0.0, 0.0),
-          centre - Eigen::Vector3d(side * half_width_m, 0.0, 0.0)};
+  return TurnedShoulders(centre, yaw_rad, half_width_m, faces_camera);
 }
 
 /// The person's left, a horizontal unit vector in the camera frame: facing the camera centre
@@ -942,9 +940,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   fill_state(kLeft, &state.left_hand);
   fill_state(kRight, &state.right_hand);
   if (state.head.observed()) {
-    auto [left_shoulder, right_shoulder] =
-        Shoulders(state.head.p_camera, options_.shoulders, m.shoulder_half_width_m,
-                  options_.hands.person_faces_camera);
+    double yaw_rad = 0.0;
     if (options_.torso.enabled) {
       if (const auto t =
               m.torso.Update(camera_, &m.depth, state.head.p_camera, options_.shoulders.drop_m,
@@ -952,11 +948,12 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         spdlog::debug(
             "frame {}: torso yaw {:.1f} deg, surface z {:.2f} m, {} samples, rms {:.3f} m",
             input.frame, t->yaw_rad * 180.0 / M_PI, t->surface_camera.z(), t->samples, t->rms_m);
-        std::tie(left_shoulder, right_shoulder) =
-            TurnedShoulders(0.5 * (left_shoulder + right_shoulder), t->yaw_rad,
-                            m.shoulder_half_width_m, options_.hands.person_faces_camera);
+        yaw_rad = t->yaw_rad;
       }
     }
+    const auto [left_shoulder, right_shoulder] =
+        Shoulders(state.head.p_camera, options_.shoulders, m.shoulder_half_width_m,
+                  options_.hands.person_faces_camera, yaw_rad);
     state.left_shoulder = left_shoulder;
     state.right_shoulder = right_shoulder;
     // Elbows: the body height from the head's height above the floor plane.

@@ -111,16 +111,16 @@ std::optional<TorsoEstimate> TorsoEstimator::Estimate(const detect::StereoCamera
   Line line{Median(&values), 0.0};
   std::vector<char>& keep = keep_;
   keep.assign(xz.size(), 1);
+  const auto residual = [&](std::size_t i) { return xz[i].y() - (line.a + line.b * xz[i].x()); };
   double sigma = 0.25 / options.outlier_sigmas;
   for (int round = 0; round <= options.rounds; ++round) {
     for (std::size_t i = 0; i < xz.size(); ++i) {
-      const double r = xz[i].y() - (line.a + line.b * xz[i].x());
-      keep[i] = std::abs(r) <= options.outlier_sigmas * sigma;
+      keep[i] = std::abs(residual(i)) <= options.outlier_sigmas * sigma;
     }
     if (!Fit(xz, keep, &line)) return std::nullopt;
     values.clear();
     for (std::size_t i = 0; i < xz.size(); ++i) {
-      if (keep[i]) values.push_back(std::abs(xz[i].y() - (line.a + line.b * xz[i].x())));
+      if (keep[i]) values.push_back(std::abs(residual(i)));
     }
     sigma = std::max(options.min_sigma_m, 1.4826 * Median(&values));
   }
@@ -128,7 +128,7 @@ std::optional<TorsoEstimate> TorsoEstimator::Estimate(const detect::StereoCamera
   double x_lo = 1e9, x_hi = -1e9, ss = 0.0;
   for (std::size_t i = 0; i < xz.size(); ++i) {
     if (!keep[i]) continue;
-    const double r = xz[i].y() - (line.a + line.b * xz[i].x());
+    const double r = residual(i);
     ++out.samples, ss += r * r;
     x_lo = std::min(x_lo, xz[i].x()), x_hi = std::max(x_hi, xz[i].x());
   }

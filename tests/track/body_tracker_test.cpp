@@ -39,6 +39,15 @@ double Error(const PartState& part, const std::optional<Eigen::Vector3d>& truth)
   return (part.p_camera - *truth).norm();
 }
 
+/// Paints a w x h metre box at depth c.z() centred on c into a Camera640 millimetre depth image.
+void PaintBox(cv::Mat* depth_mm, const Eigen::Vector3d& c, double w, double h) {
+  const Eigen::Vector2d uv = Camera640().Project(c);
+  const int pw = static_cast<int>(800 * w / c.z()), ph = static_cast<int>(800 * h / c.z());
+  const cv::Rect r(static_cast<int>(uv.x() - pw / 2.0), static_cast<int>(uv.y() - ph / 2.0), pw,
+                   ph);
+  (*depth_mm)(r & cv::Rect(0, 0, 640, 480)).setTo(static_cast<int>(std::lround(1000 * c.z())));
+}
+
 class BodyTrackerTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -133,12 +142,8 @@ TEST_F(BodyTrackerTest, RgbdDepthImageGivesTheSameTracks) {
     // Depth image of the painted layers: rendered by a stereo-free route, the skin/face/torso
     // depths.
     cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
-    auto paint = [&](const Eigen::Vector3d& c, double w, double h) {
-      const Eigen::Vector2d uv = Camera640().Project(c);
-      const int pw = static_cast<int>(800 * w / c.z()), ph = static_cast<int>(800 * h / c.z());
-      const cv::Rect r(static_cast<int>(uv.x() - pw / 2.0), static_cast<int>(uv.y() - ph / 2.0), pw,
-                       ph);
-      depth_mm(r & cv::Rect(0, 0, 640, 480)).setTo(static_cast<int>(std::lround(1000 * c.z())));
+    const auto paint = [&](const Eigen::Vector3d& c, double w, double h) {
+      PaintBox(&depth_mm, c, w, h);
     };
     const Pose& t = frame.truth;
     paint(Eigen::Vector3d(t.head.x(), t.head.y() + 0.7,
@@ -192,11 +197,7 @@ TEST_F(BodyTrackerTest, TorsoTurnTurnsTheShoulderLine) {
         }
       }
       const auto paint = [&](const Eigen::Vector3d& c, double w, double h) {
-        const Eigen::Vector2d uv = camera.Project(c);
-        const int pw = static_cast<int>(800 * w / c.z()), ph = static_cast<int>(800 * h / c.z());
-        const cv::Rect r(static_cast<int>(uv.x() - pw / 2.0), static_cast<int>(uv.y() - ph / 2.0),
-                         pw, ph);
-        depth_mm(r & cv::Rect(0, 0, 640, 480)).setTo(static_cast<int>(std::lround(1000 * c.z())));
+        PaintBox(&depth_mm, c, w, h);
       };
       paint(t.head, 0.24, 0.24);
       paint(*t.left_hand, 0.08, 0.10);
