@@ -73,6 +73,10 @@ int Run(int argc, char** argv) {
           ->default_value(options.hemisphere.direction_radius),
       "stage 1: radius of the sphere that places the states for pointing (labels and the "
       "mapped hand), arm lengths (paper: 1)")(
+      "jump-probability",
+      po::value<double>(&options.hemisphere.jump_probability)
+          ->default_value(options.hemisphere.jump_probability),
+      "stage 1: probability p of a jump to any state in A, [0, 1) (paper: 0)")(
       "class-components", po::value<std::string>(&class_components)->default_value(""),
       "stage-2 Gaussians per state of non_gesture,move_to,point_to (default 8,4,2; 0 = 2, the "
       "paper's; 0,0,0 = the paper's model)")(

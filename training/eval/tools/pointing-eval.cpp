@@ -46,6 +46,10 @@ int Run(int argc, char** argv) {
       po::value(&options.training.hemisphere.direction_radius)
           ->default_value(options.training.hemisphere.direction_radius),
       "cross-validation: stage-1 direction sphere, arm lengths (pointing-train's flag)")(
+      "jump-probability",
+      po::value(&options.training.hemisphere.jump_probability)
+          ->default_value(options.training.hemisphere.jump_probability),
+      "cross-validation: stage-1 jump probability of A (pointing-train's flag)")(
       "observed-extension", po::bool_switch(&options.training.spotting.observed_extension),
       "cross-validation: stage-2 feature |observed hand - shoulder| (pointing-train's flag)")(
       "lookahead-frames",
