@@ -469,8 +469,12 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     state.hand_detection_ran = true;
     m.frames_since_hand_detection = 0;
     const bool faces_camera = options_.hands.person_faces_camera;
-    const auto [left_shoulder, right_shoulder] =
+    // Named copies, not structured bindings: the lambdas below use them (clang < 16 cannot
+    // capture a binding).
+    const auto shoulder_pair =
         Shoulders(face, options_.shoulders, m.shoulder_half_width_m, faces_camera);
+    const Eigen::Vector3d left_shoulder = shoulder_pair.first,
+                          right_shoulder = shoulder_pair.second;
     const Eigen::Vector3d shoulder[3] = {face, left_shoulder, right_shoulder};
     // Gates: not a tracked hand, not behind the body, within an arm's reach of a shoulder.
     const auto rejected = [&](const detect::HandBlob& b) -> const char* {
