@@ -128,7 +128,9 @@ RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
                  {"decide_after_cursor", [&](N v, K kk) {
                     e.decide_after_cursor = r.Scalar<bool>(v, kk, "true or false");
                   }}});
-        }}},
+        }},
+       // The tracker's section of a shared file: track::LoadBodyTrackerOptions reads it.
+       {"tracker", [](N, K) {}}},
       read.allow_other_sections);
   std::string why;
   if (!o.IsValid(&why)) throw FileError(file, "", why);

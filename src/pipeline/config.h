@@ -5,7 +5,9 @@
 //   fallback_estimator: head_hand   # "" = none
 //   estimators: {arm_length_m, estimate_shoulder, shoulder_offset_m: [x, y, z], min_ray_length_m}
 //   task: {angular_tolerance_deg, max_object_distance_m, max_floor_distance_m}
-//   events: {stable_s, stable_frames, cursor_in_move_to}
+//   events: {stable_s, stable_frames, cursor_in_move_to, decide_after_cursor}
+//   tracker: {...}                  # skipped here: the tracker's section (track/config.h), so
+//                                   # one file configures both (pointing-robot --config)
 #pragma once
 
 #include <filesystem>

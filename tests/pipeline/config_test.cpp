@@ -94,17 +94,37 @@ TEST_F(ConfigFile, BadKeysAndValuesNameTheKey) {
   ExpectKeyError(Write("events: {stable_frames: three}\n"), "events.stable_frames");
   ExpectKeyError(Write("estimators: {shoulder_offset_m: [1, 2]}\n"),
                  "estimators.shoulder_offset_m");
-  ExpectKeyError(Write("tracker: {particles: 100}\n"), "tracker");
-  ExpectKeyError(Write("estimator: finger\n"), "");  // IsValid: unknown estimator
+  ExpectKeyError(Write("trackers: {seed: 2}\n"), "trackers");  // `tracker` is known, this not
+  ExpectKeyError(Write("estimator: finger\n"), "");            // IsValid: unknown estimator
   ExpectKeyError(Write("events: {stable_frames: 0}\n"), "");
   ExpectKeyError(Write("task: [1, 2\n"), "line 2");
   ExpectKeyError("/nonexistent/config.yml", "");
 }
 
 TEST_F(ConfigFile, OtherSectionsCanBeAllowed) {
-  const auto o = LoadRecognizerOptions(Write("tracker: {particles: 100}\nestimator: head_hand\n"),
-                                       {}, {.allow_other_sections = true});
+  const auto o = LoadRecognizerOptions(Write("camera: {fps: 30}\nestimator: head_hand\n"), {},
+                                       {.allow_other_sections = true});
   EXPECT_EQ(o.estimator, "head_hand");
+}
+
+// One file configures the recognizer and the tracker (pointing-robot --config): the `tracker`
+// section is track::LoadBodyTrackerOptions', not read (nor checked) here.
+TEST_F(ConfigFile, TrackerSectionIsLeftToTheTrackerLoader) {
+  const auto path = Write(
+      "estimator: head_hand\n"
+      "tracker:\n"
+      "  seed: 3\n"
+      "  torso: {enabled: true, no_such_key: 1}\n"
+      "events: {stable_frames: 5}\n");
+  const RecognizerOptions o = LoadRecognizerOptions(path);
+  EXPECT_EQ(o.estimator, "head_hand");
+  EXPECT_EQ(o.events.stable_frames, 5);
+  RecognizerOptions expected;
+  expected.estimator = "head_hand";
+  expected.events.stable_frames = 5;
+  EXPECT_EQ(ToYaml(o), ToYaml(expected));
+  EXPECT_EQ(ToolRecognizerOptions(path.string(), "", OnboardRecognizerOptions()).estimator,
+            "head_hand");
 }
 
 }  // namespace

@@ -52,6 +52,7 @@ TEST(ModelFiles, SeedsOfTheFuzzersStillLoad) {
   EXPECT_NO_THROW(hmm::LoadSpottingModel(corpus / "spotting/shipped.yml"));
   EXPECT_NO_THROW(pipeline::LoadRecognizerOptions(corpus / "config/example.yml"));
   EXPECT_NO_THROW(pipeline::LoadRecognizerOptions(corpus / "config/flow.yml"));
+  EXPECT_NO_THROW(pipeline::LoadRecognizerOptions(corpus / "config/tracker.yml"));  // + tracker:
 }
 
 }  // namespace

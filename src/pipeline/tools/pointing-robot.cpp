@@ -42,6 +42,7 @@
 #include "pipeline/trace.h"
 #include "sepo/interface.h"
 #include "track/body_tracker.h"
+#include "track/config.h"
 
 namespace fs = std::filesystem;
 namespace po = boost::program_options;
@@ -158,14 +159,16 @@ int Run(int argc, char** argv) {
     ("models", po::value<std::string>()->default_value((source_dir / "models").string()),
      "models folder (hemisphere.yml, spotting.yml)")
     ("scene", po::value<std::string>(), "scene.yml (default: the recording's)")
-    ("config", po::value<std::string>(), "YAML onto the recognizer options (see --print-config)")
+    ("config", po::value<std::string>(),
+     "YAML onto the recognizer options and, under `tracker:`, the tracker's (see --print-config)")
     ("estimator", po::value<std::string>(),
      "direction estimator (overrides the config; default projection, docs/direction.md)")
     ("events", po::value<std::string>()->default_value("stdout"), "stdout | FILE | udp://HOST:PORT")
     ("frames", po::value<std::int64_t>()->default_value(0), "stop after N frames (0: all)")
     ("realtime", po::value<int>()->default_value(0),
      "file sources: 1 = replay at the recorded timestamps, 0 = as fast as possible")
-    ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the particle filters")
+    ("seed", po::value<std::uint64_t>(),
+     "seed of the particle filters (overrides the config's tracker.seed; default 1)")
     ("show", "show the overlay in an OpenCV window")
     ("overlay", po::value<std::string>(), "write the overlay: FILE.mp4/.avi, or a folder for PNGs")
     ("tracks", po::value<std::string>(),
@@ -174,7 +177,8 @@ int Run(int argc, char** argv) {
     ("confirm", po::value<std::string>()->default_value("none"),
      "none (the cascade's Point_To decides) | raise-other-hand (SEPO's confirmation and object "
      "tracking: events selection_confirmed, tracking, tracking_lost; docs/sepo.md)")
-    ("print-config", "print the effective recognizer options as YAML and exit")
+    ("print-config", "print the effective recognizer and tracker options as YAML (a config "
+     "file) and exit")
     ("verbose,v", "debug logging");
   // clang-format on
   po::variables_map vm;
@@ -187,12 +191,27 @@ int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-robot"));
   spdlog::set_level(vm.count("verbose") ? spdlog::level::debug : spdlog::level::info);
 
+  const std::string config_file = vm.count("config") ? vm["config"].as<std::string>() : "";
   const pipeline::RecognizerOptions options = pipeline::ToolRecognizerOptions(
-      vm.count("config") ? vm["config"].as<std::string>() : "",
-      vm.count("estimator") ? vm["estimator"].as<std::string>() : "",
+      config_file, vm.count("estimator") ? vm["estimator"].as<std::string>() : "",
       pipeline::OnboardRecognizerOptions());
+  const std::string confirm = vm["confirm"].as<std::string>();
+  if (confirm != "none" && confirm != "raise-other-hand")
+    throw std::invalid_argument("--confirm must be none or raise-other-hand, not " + confirm);
+  // The tracker: built-in defaults (with the scene's floor once it is known), then the file's
+  // `tracker:`, then the command line (--seed, --confirm) has the last word (docs/events.md).
+  const auto tracker_options_over = [&](track::BodyTrackerOptions o) {
+    if (!config_file.empty()) o = track::LoadBodyTrackerOptions(config_file, o);
+    if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
+    if (confirm == "raise-other-hand") {
+      // SEPO's set-up: a person beside the table at the left border (docs/sepo.md).
+      o.depth.match_left_border = true;
+      o.person.keep_cut_by_band = true;
+    }
+    return o;
+  };
   if (vm.count("print-config")) {
-    std::cout << pipeline::ToYaml(options);
+    std::cout << pipeline::ToYaml(options) << track::ToYaml(tracker_options_over({}));
     return 0;
   }
 
@@ -237,16 +256,12 @@ int Run(int argc, char** argv) {
 
   const capture::Rectification rectification = capture::ComputeRectification(*calibration);
   const detect::StereoCamera camera = pipeline::CameraOf(*calibration, rectification);
-  track::BodyTrackerOptions tracker_options;
-  tracker_options.seed = vm["seed"].as<std::uint64_t>();
-  const std::string confirm = vm["confirm"].as<std::string>();
-  if (confirm != "none" && confirm != "raise-other-hand")
-    throw std::invalid_argument("--confirm must be none or raise-other-hand, not " + confirm);
-  if (confirm == "raise-other-hand") {
-    // SEPO's set-up: a person beside the table at the left border (docs/sepo.md).
-    tracker_options.depth.match_left_border = true;
-    tracker_options.person.keep_cut_by_band = true;
-  }
+  // The floor the tracker removes and measures the body's height from is the scene's (the
+  // camera's own mounting), unless the config's tracker.person sets it.
+  track::BodyTrackerOptions scene_tracker;
+  scene_tracker.person.floor_point = scene.floor_point;
+  scene_tracker.person.floor_normal = scene.floor_normal;
+  const track::BodyTrackerOptions tracker_options = tracker_options_over(scene_tracker);
   track::BodyTracker tracker(camera, tracker_options);
   hmm::CascadeOptions cascade_options;
   // SEPO's protocol: a hand raised over the shoulder confirms; it is not the pointing hand.

@@ -1,0 +1,425 @@
+#include "track/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <span>
+#include <variant>
+#include <vector>
+
+#include "common/check.h"
+
+namespace pointing::track {
+
+namespace {
+
+// One configurable member of struct S: its key (the member's name) and the member. The reader
+// and the writer walk the same table.
+template <class S>
+struct Field {
+  const char* name;
+  std::variant<bool S::*, int S::*, double S::*, std::uint64_t S::*, std::string S::*,
+               std::vector<std::string> S::*, Eigen::Vector3d S::*>
+      member;
+};
+
+#define POINTING_FIELD(S, m) \
+  Field<S> { #m, &S::m }
+
+std::span<const Field<BodyTrackerOptions>> FieldsOf(const BodyTrackerOptions&) {
+  using S = BodyTrackerOptions;
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, reference_fps), POINTING_FIELD(S, max_diffusion_scale),
+      POINTING_FIELD(S, hand_redetect_interval), POINTING_FIELD(S, seed)};
+  return fields;
+}
+
+std::span<const Field<detect::DepthOptions>> FieldsOf(const detect::DepthOptions&) {
+  using S = detect::DepthOptions;
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, block_size),       POINTING_FIELD(S, texture_threshold),
+      POINTING_FIELD(S, uniqueness_ratio), POINTING_FIELD(S, prefilter_cap),
+      POINTING_FIELD(S, min_depth_m),      POINTING_FIELD(S, max_depth_m),
+      POINTING_FIELD(S, coarse_factor),    POINTING_FIELD(S, coarse_block_size),
+      POINTING_FIELD(S, match_left_border)};
+  return fields;
+}
+
+std::span<const Field<detect::PersonSegmenterOptions>> FieldsOf(
+    const detect::PersonSegmenterOptions&) {
+  using S = detect::PersonSegmenterOptions;
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, join_base_m),           POINTING_FIELD(S, join_per_m2),
+      POINTING_FIELD(S, min_depth_m),           POINTING_FIELD(S, max_depth_m),
+      POINTING_FIELD(S, remove_floor),          POINTING_FIELD(S, floor_point),
+      POINTING_FIELD(S, floor_normal),          POINTING_FIELD(S, floor_margin_m),
+      POINTING_FIELD(S, min_height_m),          POINTING_FIELD(S, max_height_m),
+      POINTING_FIELD(S, min_width_m),           POINTING_FIELD(S, max_width_m),
+      POINTING_FIELD(S, min_height_over_width), POINTING_FIELD(S, min_fill),
+      POINTING_FIELD(S, max_top_fraction),      POINTING_FIELD(S, min_pixels),
+      POINTING_FIELD(S, keep_cut_by_band),      POINTING_FIELD(S, min_cut_top_height_m)};
+  return fields;
+}
+
+std::span<const Field<detect::FaceDetectorOptions>> FieldsOf(const detect::FaceDetectorOptions&) {
+  using S = detect::FaceDetectorOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, cascade_path),
+                                    POINTING_FIELD(S, cascade_name),
+                                    POINTING_FIELD(S, search_dirs),
+                                    POINTING_FIELD(S, scale_factor),
+                                    POINTING_FIELD(S, min_neighbors),
+                                    POINTING_FIELD(S, face_width_m),
+                                    POINTING_FIELD(S, min_size_factor),
+                                    POINTING_FIELD(S, max_size_factor),
+                                    POINTING_FIELD(S, upper_fraction),
+                                    POINTING_FIELD(S, min_face_px),
+                                    POINTING_FIELD(S, fallback_face_height_m),
+                                    POINTING_FIELD(S, fallback_top_to_centre_m)};
+  return fields;
+}
+
+std::span<const Field<detect::SkinModelOptions>> FieldsOf(const detect::SkinModelOptions&) {
+  using S = detect::SkinModelOptions;
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, inner_fraction), POINTING_FIELD(S, histogram_bins),
+      POINTING_FIELD(S, mode_fraction),  POINTING_FIELD(S, trim_iterations),
+      POINTING_FIELD(S, trim_distance),  POINTING_FIELD(S, max_distance),
+      POINTING_FIELD(S, variance_floor), POINTING_FIELD(S, covariance_inflation),
+      POINTING_FIELD(S, min_luma),       POINTING_FIELD(S, max_luma),
+      POINTING_FIELD(S, min_pixels)};
+  return fields;
+}
+
+// remove_floor, floor_point and floor_normal are left out: the tracker gives the hand detector
+// the person segmenter's (person.*).
+std::span<const Field<detect::HandDetectorOptions>> FieldsOf(const detect::HandDetectorOptions&) {
+  using S = detect::HandDetectorOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, margin_m),
+                                    POINTING_FIELD(S, mask_dilation_m),
+                                    POINTING_FIELD(S, front_of_person_m),
+                                    POINTING_FIELD(S, max_front_blob_area_m2),
+                                    POINTING_FIELD(S, opening_px),
+                                    POINTING_FIELD(S, min_blob_area_m2),
+                                    POINTING_FIELD(S, face_exclusion_scale),
+                                    POINTING_FIELD(S, owned_blob_scale),
+                                    POINTING_FIELD(S, median_px),
+                                    POINTING_FIELD(S, floor_margin_m),
+                                    POINTING_FIELD(S, floor_probe_m),
+                                    POINTING_FIELD(S, max_depth_offset_m),
+                                    POINTING_FIELD(S, background_search_m),
+                                    POINTING_FIELD(S, person_faces_camera)};
+  return fields;
+}
+
+// seed is left out: BodyTracker derives each filter's seed from BodyTrackerOptions::seed.
+std::span<const Field<ParticleFilterOptions>> FieldsOf(const ParticleFilterOptions&) {
+  using S = ParticleFilterOptions;
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, num_particles), POINTING_FIELD(S, diffusion_sigma_m),
+      POINTING_FIELD(S, velocity_gain), POINTING_FIELD(S, constant_velocity_share)};
+  return fields;
+}
+
+std::span<const Field<LikelihoodOptions>> FieldsOf(const LikelihoodOptions&) {
+  using S = LikelihoodOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, grid),
+                                    POINTING_FIELD(S, face_radius_m),
+                                    POINTING_FIELD(S, hand_radius_m),
+                                    POINTING_FIELD(S, depth_sigma_m),
+                                    POINTING_FIELD(S, disparity_sigma_px),
+                                    POINTING_FIELD(S, missing_depth_factor),
+                                    POINTING_FIELD(S, depth_search_near_m),
+                                    POINTING_FIELD(S, depth_search_far_m),
+                                    POINTING_FIELD(S, floor)};
+  return fields;
+}
+
+std::span<const Field<RepulsionOptions>> FieldsOf(const RepulsionOptions&) {
+  using S = RepulsionOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, enabled), POINTING_FIELD(S, face_radius_m),
+                                    POINTING_FIELD(S, hand_radius_m)};
+  return fields;
+}
+
+std::span<const Field<SimilarityOptions>> FieldsOf(const SimilarityOptions&) {
+  using S = SimilarityOptions;
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, min_similarity), POINTING_FIELD(S, min_confidence),
+      POINTING_FIELD(S, raised_confidence_factor), POINTING_FIELD(S, failure_frames)};
+  return fields;
+}
+
+std::span<const Field<ShoulderOptions>> FieldsOf(const ShoulderOptions&) {
+  using S = ShoulderOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, drop_m), POINTING_FIELD(S, half_width_m),
+                                    POINTING_FIELD(S, min_half_width_m),
+                                    POINTING_FIELD(S, max_half_width_m),
+                                    POINTING_FIELD(S, depth_offset_m)};
+  return fields;
+}
+
+std::span<const Field<ElbowOptions>> FieldsOf(const ElbowOptions&) {
+  using S = ElbowOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, enabled),
+                                    POINTING_FIELD(S, upper_arm_ratio),
+                                    POINTING_FIELD(S, forearm_ratio),
+                                    POINTING_FIELD(S, head_height_ratio),
+                                    POINTING_FIELD(S, min_elevation_deg),
+                                    POINTING_FIELD(S, candidates),
+                                    POINTING_FIELD(S, forearm_samples),
+                                    POINTING_FIELD(S, forearm_extent),
+                                    POINTING_FIELD(S, upper_arm_samples),
+                                    POINTING_FIELD(S, upper_arm_start),
+                                    POINTING_FIELD(S, arm_radius_m),
+                                    POINTING_FIELD(S, depth_sigma_m),
+                                    POINTING_FIELD(S, disparity_sigma_px),
+                                    POINTING_FIELD(S, neutral_score),
+                                    POINTING_FIELD(S, hanging_prior),
+                                    POINTING_FIELD(S, depth_search_near_m),
+                                    POINTING_FIELD(S, depth_search_far_m)};
+  return fields;
+}
+
+std::span<const Field<TorsoOptions>> FieldsOf(const TorsoOptions&) {
+  using S = TorsoOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, enabled),
+                                    POINTING_FIELD(S, band_height_m),
+                                    POINTING_FIELD(S, band_half_width_ratio),
+                                    POINTING_FIELD(S, depth_near_m),
+                                    POINTING_FIELD(S, depth_far_m),
+                                    POINTING_FIELD(S, max_samples),
+                                    POINTING_FIELD(S, rounds),
+                                    POINTING_FIELD(S, outlier_sigmas),
+                                    POINTING_FIELD(S, min_sigma_m),
+                                    POINTING_FIELD(S, min_samples),
+                                    POINTING_FIELD(S, min_span_m),
+                                    POINTING_FIELD(S, max_yaw_deg),
+                                    POINTING_FIELD(S, time_constant_s)};
+  return fields;
+}
+
+std::span<const Field<HandRedetectionOptions>> FieldsOf(const HandRedetectionOptions&) {
+  using S = HandRedetectionOptions;
+  static const Field<S> fields[] = {POINTING_FIELD(S, face_half_width_m),
+                                    POINTING_FIELD(S, face_half_height_m),
+                                    POINTING_FIELD(S, face_drop_m),
+                                    POINTING_FIELD(S, max_reach_m),
+                                    POINTING_FIELD(S, max_behind_face_m),
+                                    POINTING_FIELD(S, continuity_sigma_m),
+                                    POINTING_FIELD(S, continuity_growth_m),
+                                    POINTING_FIELD(S, memory_gate_sigmas),
+                                    POINTING_FIELD(S, memory_frames),
+                                    POINTING_FIELD(S, max_hand_speed_mps),
+                                    POINTING_FIELD(S, confirm_frames),
+                                    POINTING_FIELD(S, own_side_prior),
+                                    POINTING_FIELD(S, other_side_prior),
+                                    POINTING_FIELD(S, min_side_m),
+                                    POINTING_FIELD(S, ambiguity_distance_m),
+                                    POINTING_FIELD(S, front_of_face_m),
+                                    POINTING_FIELD(S, raised_hand_any_side),
+                                    POINTING_FIELD(S, use_person_mask),
+                                    POINTING_FIELD(S, mask_refresh_frames),
+                                    POINTING_FIELD(S, person_memory_frames),
+                                    POINTING_FIELD(S, person_gate_m),
+                                    POINTING_FIELD(S, person_gate_growth_m),
+                                    POINTING_FIELD(S, fallback_min_skin_share),
+                                    POINTING_FIELD(S, walking_speed_mps),
+                                    POINTING_FIELD(S, heading_smoothing_s)};
+  return fields;
+}
+
+#undef POINTING_FIELD
+
+// Calls visit(name, section) for every nested struct of `o` (BodyTrackerOptions, const or not),
+// in the order of its members.
+template <class Options, class Visit>
+void ForEachSection(Options& o, Visit&& visit) {
+  visit("depth", o.depth);
+  visit("person", o.person);
+  visit("face", o.face);
+  visit("skin", o.skin);
+  visit("hands", o.hands);
+  visit("face_filter", o.face_filter);
+  visit("hand_filter", o.hand_filter);
+  visit("likelihood", o.likelihood);
+  visit("repulsion", o.repulsion);
+  visit("similarity", o.similarity);
+  visit("shoulders", o.shoulders);
+  visit("elbows", o.elbows);
+  visit("torso", o.torso);
+  visit("redetection", o.redetection);
+}
+
+using Handler = std::function<void(const YAML::Node&, const std::string&)>;
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw FileError(file_, key, what);
+  }
+
+  void Read(const YAML::Node& n, const std::string& key, bool* v) const {
+    *v = Scalar<bool>(n, key, "true or false");
+  }
+  void Read(const YAML::Node& n, const std::string& key, int* v) const {
+    *v = Scalar<int>(n, key, "an integer");
+  }
+  void Read(const YAML::Node& n, const std::string& key, double* v) const {
+    *v = Scalar<double>(n, key, "a number");
+  }
+  void Read(const YAML::Node& n, const std::string& key, std::uint64_t* v) const {
+    *v = Scalar<std::uint64_t>(n, key, "a non-negative integer");
+  }
+  void Read(const YAML::Node& n, const std::string& key, std::string* v) const {
+    *v = n.IsNull() ? "" : Scalar<std::string>(n, key, "a string");
+  }
+  void Read(const YAML::Node& n, const std::string& key, std::vector<std::string>* v) const {
+    if (!n.IsSequence()) Fail(key, "expected a list of strings, got " + Describe(n));
+    v->clear();
+    for (std::size_t i = 0; i < n.size(); ++i)
+      v->push_back(Scalar<std::string>(n[i], key + "[" + std::to_string(i) + "]", "a string"));
+  }
+  void Read(const YAML::Node& n, const std::string& key, Eigen::Vector3d* v) const {
+    if (!n.IsSequence() || n.size() != 3)
+      Fail(key, "expected a list of 3 numbers, got " + Describe(n));
+    for (int i = 0; i < 3; ++i)
+      (*v)[i] = Scalar<double>(n[i], key + "[" + std::to_string(i) + "]", "a number");
+  }
+
+  // Adds a handler per field of `s` to `handlers`.
+  template <class S>
+  void AddFields(S& s, std::map<std::string, Handler>* handlers) const {
+    for (const Field<S>& f : FieldsOf(s)) {
+      (*handlers)[f.name] = [this, &s, member = f.member](const YAML::Node& n,
+                                                          const std::string& key) {
+        std::visit([&](auto m) { Read(n, key, &(s.*m)); }, member);
+      };
+    }
+  }
+
+  // Every key of mapping `node` (named `prefix`) must have a handler.
+  void Map(const YAML::Node& node, const std::string& prefix,
+           const std::map<std::string, Handler>& handlers) const {
+    if (!node.IsMap()) Fail(prefix, "expected a mapping, got " + Describe(node));
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) Fail(prefix, "expected plain key names, got a complex key");
+      const std::string key = kv.first.Scalar();
+      const std::string full = prefix + "." + key;
+      const auto it = handlers.find(key);
+      if (it == handlers.end()) {
+        std::string known;
+        for (const auto& [k, _] : handlers) known += (known.empty() ? "" : ", ") + k;
+        Fail(full, "unknown key (known: " + known + ")");
+      }
+      it->second(kv.second, full);
+    }
+  }
+
+ private:
+  static std::string Describe(const YAML::Node& n) {
+    if (n.IsMap()) return "a mapping";
+    if (n.IsSequence()) return "a list";
+    if (n.IsNull()) return "nothing";
+    return "'" + n.Scalar() + "'";
+  }
+
+  template <class T>
+  T Scalar(const YAML::Node& n, const std::string& key, const char* expected) const {
+    if (n.IsScalar()) {
+      try {
+        return n.as<T>();
+      } catch (const YAML::Exception&) {
+      }
+    }
+    Fail(key, std::string("expected ") + expected + ", got " + Describe(n));
+  }
+
+  std::string file_;
+};
+
+void Write(YAML::Emitter& out, bool v) { out << v; }
+void Write(YAML::Emitter& out, int v) { out << v; }
+void Write(YAML::Emitter& out, double v) { out << v; }
+void Write(YAML::Emitter& out, std::uint64_t v) { out << v; }
+void Write(YAML::Emitter& out, const std::string& v) { out << v; }
+void Write(YAML::Emitter& out, const std::vector<std::string>& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (const auto& s : v) out << s;
+  out << YAML::EndSeq;
+}
+void Write(YAML::Emitter& out, const Eigen::Vector3d& v) {
+  out << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
+}
+
+template <class S>
+void WriteFields(YAML::Emitter& out, const S& s) {
+  for (const Field<S>& f : FieldsOf(s)) {
+    out << YAML::Key << f.name << YAML::Value;
+    std::visit([&](auto m) { Write(out, s.*m); }, f.member);
+  }
+}
+
+}  // namespace
+
+BodyTrackerOptions LoadBodyTrackerOptions(const std::filesystem::path& path,
+                                          const BodyTrackerOptions& base) {
+  const std::string file = path.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw FileError(file, "", "cannot read the config file");
+  } catch (const YAML::ParserException& e) {
+    throw FileError(file, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
+  }
+  BodyTrackerOptions o = base;
+  const Reader r(file);
+  if (root.IsNull()) return o;  // an empty file keeps the defaults
+  if (!root.IsMap()) r.Fail("(root)", "expected a mapping");
+  YAML::Node tracker;
+  for (const auto& kv : root) {
+    // Other keys (complex ones included) are other modules' sections.
+    if (kv.first.IsScalar() && kv.first.Scalar() == "tracker") tracker = kv.second;
+  }
+  if (!tracker || tracker.IsNull()) return o;
+
+  std::map<std::string, Handler> handlers;
+  r.AddFields(o, &handlers);
+  ForEachSection(o, [&](const char* name, auto& section) {
+    handlers[name] = [&r, &section](const YAML::Node& n, const std::string& key) {
+      std::map<std::string, Handler> fields;
+      r.AddFields(section, &fields);
+      r.Map(n, key, fields);
+    };
+  });
+  r.Map(tracker, "tracker", handlers);
+
+  // The sections that can check themselves do so here, so that a bad value names the file.
+  ForEachSection(o, [&](const char* name, const auto& section) {
+    if constexpr (requires(std::string * why) { section.IsValid(why); }) {
+      std::string why;
+      if (!section.IsValid(&why)) r.Fail(std::string("tracker.") + name, why);
+    }
+  });
+  return o;
+}
+
+std::string ToYaml(const BodyTrackerOptions& o) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);  // 0.17, not 0.17000000000000001
+  out << YAML::BeginMap << YAML::Key << "tracker" << YAML::Value << YAML::BeginMap;
+  WriteFields(out, o);
+  ForEachSection(o, [&](const char* name, const auto& section) {
+    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    WriteFields(out, section);
+    out << YAML::EndMap;
+  });
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace pointing::track
