@@ -8,3 +8,10 @@ if(TARGET pointing-robot)
   target_compile_definitions(e2e_test PRIVATE POINTING_ROBOT_BIN="$<TARGET_FILE:pointing-robot>")
   add_dependencies(e2e_test pointing-robot)
 endif()
+
+# --config / --print-config of the onboard process on the sample (not pending: these pass).
+if(TARGET pointing-robot)
+  pointing_add_test(e2e_config_test SOURCES robot_config_test.cpp TIMEOUT 600)
+  target_compile_definitions(e2e_config_test PRIVATE POINTING_ROBOT_BIN="$<TARGET_FILE:pointing-robot>")
+  add_dependencies(e2e_config_test pointing-robot)
+endif()

@@ -1,0 +1,109 @@
+// `pointing-robot --config` and `--print-config` as a user runs them on the shipped sample: the
+// printed options are a config file that runs exactly as no config, the tracker's floor comes
+// from scene.yml unless the config's tracker.person sets it, and a bad tracker key exits with 2.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace pointing {
+namespace {
+
+class RobotConfig : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pointing_robot_config_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path Path(const std::string& name) const { return dir_ / name; }
+
+  fs::path Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+
+  // Runs the robot on the first `kFrames` frames of the sample; stdout to `out`, stderr to
+  // `out` + ".err".
+  int Run(const std::string& arguments, const fs::path& out) const {
+    const std::string command = std::string(POINTING_ROBOT_BIN) + " --frames " +
+                                std::to_string(kFrames) + " " + arguments + " > " + out.string() +
+                                " 2> " + out.string() + ".err";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  static std::string Read(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  // Gesture 2's guidance is at frame 128; 160 frames hold the first two gestures.
+  static constexpr int kFrames = 160;
+  fs::path dir_;
+};
+
+TEST_F(RobotConfig, PrintedConfigRunsLikeNoConfig) {
+  ASSERT_EQ(Run("--print-config", Path("printed.yml")), 0);
+  const std::string printed = Read(Path("printed.yml"));
+  ASSERT_NE(printed.find("tracker:"), std::string::npos);
+  ASSERT_NE(printed.find("torso:"), std::string::npos);
+  ASSERT_EQ(Run("", Path("plain.jsonl")), 0);
+  ASSERT_EQ(Run("--config " + Path("printed.yml").string(), Path("configured.jsonl")), 0);
+  const std::string plain = Read(Path("plain.jsonl"));
+  EXPECT_NE(plain.find("\"guidance\""), std::string::npos);
+  EXPECT_EQ(Read(Path("configured.jsonl")), plain);
+  // A changed tracker key reaches the tracker: the trunk turn changes the events.
+  Write("torso.yml", "tracker:\n  torso: {enabled: true}\n");
+  ASSERT_EQ(Run("--config " + Path("torso.yml").string(), Path("torso.jsonl")), 0);
+  EXPECT_NE(Read(Path("torso.jsonl")), plain);
+}
+
+TEST_F(RobotConfig, TrackerFloorComesFromTheSceneUnlessConfigured) {
+  // The sample's scene with its floor 0.3 m lower (the camera mounted higher).
+  std::string scene = Read(fs::path(POINTING_SOURCE_DIR) / "data" / "sample" / "scene.yml");
+  const std::string floor = "floor: {point: [0, 1.3, 0]";
+  const auto at = scene.find(floor);
+  ASSERT_NE(at, std::string::npos) << "the sample's floor line changed";
+  scene.replace(at, floor.size(), "floor: {point: [0, 1.6, 0]");
+  const fs::path low = Write("scene_low.yml", scene);
+  const fs::path restore = Write("restore.yml", "tracker:\n  person: {floor_point: [0, 1.3, 0]}\n");
+
+  ASSERT_EQ(Run("--tracks " + Path("default.csv").string(), Path("a.jsonl")), 0);
+  ASSERT_EQ(
+      Run("--scene " + low.string() + " --tracks " + Path("low.csv").string(), Path("b.jsonl")), 0);
+  ASSERT_EQ(Run("--scene " + low.string() + " --config " + restore.string() + " --tracks " +
+                    Path("restored.csv").string(),
+                Path("c.jsonl")),
+            0);
+  const std::string rows = Read(Path("default.csv"));
+  ASSERT_GT(rows.size(), 1000u);
+  EXPECT_NE(Read(Path("low.csv")), rows);       // the scene's floor reached the tracker
+  EXPECT_EQ(Read(Path("restored.csv")), rows);  // and the config's wins over it
+}
+
+TEST_F(RobotConfig, BadTrackerKeyExitsWithTwo) {
+  const fs::path bad = Write("bad.yml", "tracker:\n  torso: {band_heigth_m: 0.4}\n");
+  EXPECT_EQ(Run("--config " + bad.string(), Path("out.jsonl")), 2);
+  EXPECT_EQ(Read(Path("out.jsonl")), "");  // no event before the error
+  const std::string why = Read(Path("out.jsonl.err"));
+  EXPECT_NE(why.find(bad.string()), std::string::npos) << why;
+  EXPECT_NE(why.find("tracker.torso.band_heigth_m"), std::string::npos) << why;
+  const fs::path wrong = Write("wrong.yml", "tracker:\n  depth: {block_size: abc}\n");
+  EXPECT_EQ(Run("--config " + wrong.string(), Path("out.jsonl")), 2);
+}
+
+}  // namespace
+}  // namespace pointing
