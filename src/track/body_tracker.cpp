@@ -469,13 +469,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     state.hand_detection_ran = true;
     m.frames_since_hand_detection = 0;
     const bool faces_camera = options_.hands.person_faces_camera;
-    // Named copies, not structured bindings: the lambdas below use them (clang < 16 cannot
-    // capture a binding).
+    // Indexed by part (kLeft, kRight); the face stands in for the head.
     const auto shoulder_pair =
         Shoulders(face, options_.shoulders, m.shoulder_half_width_m, faces_camera);
-    const Eigen::Vector3d left_shoulder = shoulder_pair.first,
-                          right_shoulder = shoulder_pair.second;
-    const Eigen::Vector3d shoulder[3] = {face, left_shoulder, right_shoulder};
+    const Eigen::Vector3d shoulder[3] = {face, shoulder_pair.first, shoulder_pair.second};
     // Gates: not a tracked hand, not behind the body, within an arm's reach of a shoulder.
     const auto rejected = [&](const detect::HandBlob& b) -> const char* {
       for (int i : {kLeft, kRight}) {
@@ -486,8 +483,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       if ((b.p_camera - face).norm() < m.parts[kHead].repulsion_m) return "the face";
       if (b.depth_measured && b.p_camera.z() > face.z() + ro.max_behind_face_m)
         return "behind the face";
-      if ((b.p_camera - left_shoulder).norm() > ro.max_reach_m &&
-          (b.p_camera - right_shoulder).norm() > ro.max_reach_m) {
+      if ((b.p_camera - shoulder[kLeft]).norm() > ro.max_reach_m &&
+          (b.p_camera - shoulder[kRight]).norm() > ro.max_reach_m) {
         return "out of reach";
       }
       return nullptr;
