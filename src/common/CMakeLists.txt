@@ -1,6 +1,7 @@
-add_library(pointing_common STATIC check.cpp atomic_file.cpp stats.cpp cli.cpp)
+add_library(pointing_common STATIC check.cpp atomic_file.cpp stats.cpp cli.cpp yaml_reader.cpp)
 add_library(pointing::common ALIAS pointing_common)
 target_include_directories(pointing_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(pointing_common PUBLIC cxx_std_20)
 # cli.cpp tells a usage error (Boost.Program_options) from others.
-target_link_libraries(pointing_common PRIVATE Boost::program_options)
+# yaml_reader.h hands out YAML::Node.
+target_link_libraries(pointing_common PUBLIC yaml-cpp PRIVATE Boost::program_options)

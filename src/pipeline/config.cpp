@@ -2,138 +2,70 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <functional>
-#include <map>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/check.h"
+#include "common/yaml_reader.h"
 
 namespace pointing::pipeline {
-
-namespace {
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw FileError(file_, key, what);
-  }
-
-  template <class T>
-  T Scalar(const YAML::Node& node, const std::string& key, const char* expected) const {
-    if (!node.IsScalar()) Fail(key, std::string("expected ") + expected);
-    try {
-      return node.as<T>();
-    } catch (const YAML::Exception&) {
-      Fail(key, std::string("expected ") + expected + ", got '" + node.Scalar() + "'");
-    }
-  }
-
-  Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsSequence() || node.size() != 3) Fail(key, "expected a list of 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i)
-      v[i] = Scalar<double>(node[i], key + "[" + std::to_string(i) + "]", "a number");
-    return v;
-  }
-
-  using Handlers =
-      std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>;
-
-  void Map(const YAML::Node& node, const std::string& prefix, const Handlers& handlers,
-           bool allow_unknown = false) const {
-    if (!node.IsMap()) Fail(prefix.empty() ? "(root)" : prefix, "expected a mapping");
-    for (const auto& kv : node) {
-      // A mapping or list as a key (`{{}}`) has no string value (found by fuzz_config).
-      if (!kv.first.IsScalar())
-        Fail(prefix.empty() ? "(root)" : prefix, "expected plain key names, got a complex key");
-      const std::string key = kv.first.as<std::string>();
-      const std::string full = prefix.empty() ? key : prefix + "." + key;
-      const auto it = handlers.find(key);
-      if (it == handlers.end()) {
-        if (allow_unknown) continue;
-        std::string known;
-        for (const auto& [k, _] : handlers) known += (known.empty() ? "" : ", ") + k;
-        Fail(full, "unknown key (known: " + known + ")");
-      }
-      it->second(kv.second, full);
-    }
-  }
-
- private:
-  std::string file_;
-};
-
-}  // namespace
 
 RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
                                         const RecognizerOptions& base,
                                         const ConfigReadOptions& read) {
-  const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw FileError(file, "", "cannot read the config file");
-  } catch (const YAML::ParserException& e) {
-    throw FileError(file, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
-  }
+  return LoadRecognizerOptions(LoadYamlFile(path), base, read);
+}
+
+RecognizerOptions LoadRecognizerOptions(const YamlFile& config, const RecognizerOptions& base,
+                                        const ConfigReadOptions& read) {
   RecognizerOptions o = base;
-  if (root.IsNull()) return o;  // an empty file keeps the defaults
-  const Reader r(file);
+  if (config.root.IsNull()) return o;  // an empty file keeps the defaults
+  const YamlReader r(config.file);
   using N = const YAML::Node&;
   using K = const std::string&;
-  r.Map(
-      root, "",
-      {{"estimator", [&](N n, K k) { o.estimator = r.Scalar<std::string>(n, k, "a name"); }},
-       {"fallback_estimator",
-        [&](N n, K k) {
-          o.fallback_estimator = n.IsNull() ? "" : r.Scalar<std::string>(n, k, "a name");
-        }},
-       {"estimators",
-        [&](N n, K k) {
-          auto& e = o.estimators;
-          r.Map(n, k,
-                {{"arm_length_m",
-                  [&](N v, K kk) { e.arm_length_m = r.Scalar<double>(v, kk, "a number"); }},
-                 {"estimate_shoulder",
-                  [&](N v, K kk) { e.estimate_shoulder = r.Scalar<bool>(v, kk, "true or false"); }},
-                 {"shoulder_offset_m", [&](N v, K kk) { e.shoulder_offset_m = r.Vector3(v, kk); }},
-                 {"min_ray_length_m",
-                  [&](N v, K kk) { e.min_ray_length_m = r.Scalar<double>(v, kk, "a number"); }}});
-        }},
-       {"task",
-        [&](N n, K k) {
-          auto& t = o.task;
-          r.Map(
-              n, k,
-              {{"angular_tolerance_deg",
-                [&](N v, K kk) { t.angular_tolerance_deg = r.Scalar<double>(v, kk, "a number"); }},
-               {"max_object_distance_m",
-                [&](N v, K kk) { t.max_object_distance_m = r.Scalar<double>(v, kk, "a number"); }},
-               {"max_floor_distance_m",
-                [&](N v, K kk) { t.max_floor_distance_m = r.Scalar<double>(v, kk, "a number"); }}});
-        }},
-       {"events",
-        [&](N n, K k) {
-          auto& e = o.events;
-          r.Map(n, k,
-                {{"stable_s", [&](N v, K kk) { e.stable_s = r.Scalar<double>(v, kk, "a number"); }},
-                 {"stable_frames",
-                  [&](N v, K kk) { e.stable_frames = r.Scalar<int>(v, kk, "an integer"); }},
-                 {"cursor_in_move_to",
-                  [&](N v, K kk) { e.cursor_in_move_to = r.Scalar<bool>(v, kk, "true or false"); }},
-                 {"decide_after_cursor", [&](N v, K kk) {
-                    e.decide_after_cursor = r.Scalar<bool>(v, kk, "true or false");
-                  }}});
-        }},
-       // The tracker's section of a shared file: track::LoadBodyTrackerOptions reads it.
-       {"tracker", [](N, K) {}}},
-      read.allow_other_sections);
+  r.Map(config.root, "",
+        {{"estimator", [&](N n, K k) { o.estimator = r.Scalar<std::string>(n, k, "a name"); }},
+         {"fallback_estimator",
+          [&](N n, K k) {
+            o.fallback_estimator = n.IsNull() ? "" : r.Scalar<std::string>(n, k, "a name");
+          }},
+         {"estimators",
+          [&](N n, K k) {
+            auto& e = o.estimators;
+            r.Map(n, k,
+                  {{"arm_length_m", [&](N v, K kk) { r.Read(v, kk, &e.arm_length_m); }},
+                   {"estimate_shoulder", [&](N v, K kk) { r.Read(v, kk, &e.estimate_shoulder); }},
+                   {"shoulder_offset_m",
+                    [&](N v, K kk) {
+                      r.Read(v, kk, {e.shoulder_offset_m.data(), 3});
+                    }},
+                   {"min_ray_length_m", [&](N v, K kk) { r.Read(v, kk, &e.min_ray_length_m); }}});
+          }},
+         {"task",
+          [&](N n, K k) {
+            auto& t = o.task;
+            r.Map(n, k,
+                  {{"angular_tolerance_deg",
+                    [&](N v, K kk) { r.Read(v, kk, &t.angular_tolerance_deg); }},
+                   {"max_object_distance_m",
+                    [&](N v, K kk) { r.Read(v, kk, &t.max_object_distance_m); }},
+                   {"max_floor_distance_m",
+                    [&](N v, K kk) { r.Read(v, kk, &t.max_floor_distance_m); }}});
+          }},
+         {"events",
+          [&](N n, K k) {
+            auto& e = o.events;
+            r.Map(n, k,
+                  {{"stable_s", [&](N v, K kk) { r.Read(v, kk, &e.stable_s); }},
+                   {"stable_frames", [&](N v, K kk) { r.Read(v, kk, &e.stable_frames); }},
+                   {"cursor_in_move_to", [&](N v, K kk) { r.Read(v, kk, &e.cursor_in_move_to); }},
+                   {"decide_after_cursor",
+                    [&](N v, K kk) { r.Read(v, kk, &e.decide_after_cursor); }}});
+          }},
+         // The tracker's section of a shared file: track::LoadBodyTrackerOptions reads it.
+         {"tracker", [](N, K) {}}},
+        read.allow_other_sections);
   std::string why;
-  if (!o.IsValid(&why)) throw FileError(file, "", why);
+  if (!o.IsValid(&why)) throw FileError(config.file, "", why);
   return o;
 }
 
@@ -169,8 +101,15 @@ std::string ToYaml(const RecognizerOptions& o) {
 RecognizerOptions ToolRecognizerOptions(const std::string& config_file,
                                         const std::string& estimator,
                                         const RecognizerOptions& base) {
+  if (config_file.empty()) return ToolRecognizerOptions(nullptr, estimator, base);
+  const YamlFile config = LoadYamlFile(config_file);
+  return ToolRecognizerOptions(&config, estimator, base);
+}
+
+RecognizerOptions ToolRecognizerOptions(const YamlFile* config, const std::string& estimator,
+                                        const RecognizerOptions& base) {
   RecognizerOptions options = base;
-  if (!config_file.empty()) options = LoadRecognizerOptions(config_file, base);
+  if (config) options = LoadRecognizerOptions(*config, base);
   if (!estimator.empty()) options.estimator = estimator;
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);

@@ -15,6 +15,10 @@
 
 #include "pipeline/recognizer.h"
 
+namespace pointing {
+struct YamlFile;  // common/yaml_reader.h
+}
+
 namespace pointing::pipeline {
 
 struct ConfigReadOptions {
@@ -30,12 +34,21 @@ RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
                                         const RecognizerOptions& base = {},
                                         const ConfigReadOptions& read = {});
 
+/// The same from a file already parsed (LoadYamlFile), e.g. one shared with the tracker's
+/// loader (track/config.h).
+RecognizerOptions LoadRecognizerOptions(const YamlFile& config, const RecognizerOptions& base = {},
+                                        const ConfigReadOptions& read = {});
+
 /// What a tool runs with: `config_file` read over the tool's defaults `base` (none if empty),
 /// then `estimator` over that (kept if empty): the tools' --config and --estimator.
 /// @throws pointing::FileError for a bad file, std::invalid_argument for options that fail
 /// IsValid (e.g. an unknown estimator).
 RecognizerOptions ToolRecognizerOptions(const std::string& config_file,
                                         const std::string& estimator,
+                                        const RecognizerOptions& base = {});
+
+/// The same from a file already parsed (nullptr: no file).
+RecognizerOptions ToolRecognizerOptions(const YamlFile* config, const std::string& estimator,
                                         const RecognizerOptions& base = {});
 
 /// The options as YAML in the layout above (what `--print-config` shows).

@@ -3,13 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
-#include <functional>
-#include <map>
 #include <span>
 #include <variant>
 #include <vector>
 
-#include "common/check.h"
+#include "common/yaml_reader.h"
 
 namespace pointing::track {
 
@@ -252,94 +250,25 @@ void ForEachSection(Options& o, Visit&& visit) {
   visit("redetection", o.redetection);
 }
 
-using Handler = std::function<void(const YAML::Node&, const std::string&)>;
+// An option's value from its node: YamlReader's overloads, plus fixed-size Eigen vectors.
+template <class T>
+void ReadValue(const YamlReader& r, const YAML::Node& n, const std::string& key, T* v) {
+  r.Read(n, key, v);
+}
+void ReadValue(const YamlReader& r, const YAML::Node& n, const std::string& key,
+               Eigen::Vector3d* v) {
+  r.Read(n, key, std::span<double>(v->data(), 3));
+}
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw FileError(file_, key, what);
+// Adds a handler per field of `s` to `handlers`.
+template <class S>
+void AddFields(const YamlReader& r, S& s, YamlReader::Handlers* handlers) {
+  for (const Field<S>& f : FieldsOf(s)) {
+    (*handlers)[f.name] = [&r, &s, member = f.member](const YAML::Node& n, const std::string& key) {
+      std::visit([&](auto m) { ReadValue(r, n, key, &(s.*m)); }, member);
+    };
   }
-
-  void Read(const YAML::Node& n, const std::string& key, bool* v) const {
-    *v = Scalar<bool>(n, key, "true or false");
-  }
-  void Read(const YAML::Node& n, const std::string& key, int* v) const {
-    *v = Scalar<int>(n, key, "an integer");
-  }
-  void Read(const YAML::Node& n, const std::string& key, double* v) const {
-    *v = Scalar<double>(n, key, "a number");
-  }
-  void Read(const YAML::Node& n, const std::string& key, std::uint64_t* v) const {
-    *v = Scalar<std::uint64_t>(n, key, "a non-negative integer");
-  }
-  void Read(const YAML::Node& n, const std::string& key, std::string* v) const {
-    *v = n.IsNull() ? "" : Scalar<std::string>(n, key, "a string");
-  }
-  void Read(const YAML::Node& n, const std::string& key, std::vector<std::string>* v) const {
-    if (!n.IsSequence()) Fail(key, "expected a list of strings, got " + Describe(n));
-    v->clear();
-    for (std::size_t i = 0; i < n.size(); ++i)
-      v->push_back(Scalar<std::string>(n[i], key + "[" + std::to_string(i) + "]", "a string"));
-  }
-  void Read(const YAML::Node& n, const std::string& key, Eigen::Vector3d* v) const {
-    if (!n.IsSequence() || n.size() != 3)
-      Fail(key, "expected a list of 3 numbers, got " + Describe(n));
-    for (int i = 0; i < 3; ++i)
-      (*v)[i] = Scalar<double>(n[i], key + "[" + std::to_string(i) + "]", "a number");
-  }
-
-  // Adds a handler per field of `s` to `handlers`.
-  template <class S>
-  void AddFields(S& s, std::map<std::string, Handler>* handlers) const {
-    for (const Field<S>& f : FieldsOf(s)) {
-      (*handlers)[f.name] = [this, &s, member = f.member](const YAML::Node& n,
-                                                          const std::string& key) {
-        std::visit([&](auto m) { Read(n, key, &(s.*m)); }, member);
-      };
-    }
-  }
-
-  // Every key of mapping `node` (named `prefix`) must have a handler.
-  void Map(const YAML::Node& node, const std::string& prefix,
-           const std::map<std::string, Handler>& handlers) const {
-    if (!node.IsMap()) Fail(prefix, "expected a mapping, got " + Describe(node));
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) Fail(prefix, "expected plain key names, got a complex key");
-      const std::string key = kv.first.Scalar();
-      const std::string full = prefix + "." + key;
-      const auto it = handlers.find(key);
-      if (it == handlers.end()) {
-        std::string known;
-        for (const auto& [k, _] : handlers) known += (known.empty() ? "" : ", ") + k;
-        Fail(full, "unknown key (known: " + known + ")");
-      }
-      it->second(kv.second, full);
-    }
-  }
-
- private:
-  static std::string Describe(const YAML::Node& n) {
-    if (n.IsMap()) return "a mapping";
-    if (n.IsSequence()) return "a list";
-    if (n.IsNull()) return "nothing";
-    return "'" + n.Scalar() + "'";
-  }
-
-  template <class T>
-  T Scalar(const YAML::Node& n, const std::string& key, const char* expected) const {
-    if (n.IsScalar()) {
-      try {
-        return n.as<T>();
-      } catch (const YAML::Exception&) {
-      }
-    }
-    Fail(key, std::string("expected ") + expected + ", got " + Describe(n));
-  }
-
-  std::string file_;
-};
+}
 
 void Write(YAML::Emitter& out, bool v) { out << v; }
 void Write(YAML::Emitter& out, int v) { out << v; }
@@ -367,19 +296,15 @@ void WriteFields(YAML::Emitter& out, const S& s) {
 
 BodyTrackerOptions LoadBodyTrackerOptions(const std::filesystem::path& path,
                                           const BodyTrackerOptions& base) {
-  const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw FileError(file, "", "cannot read the config file");
-  } catch (const YAML::ParserException& e) {
-    throw FileError(file, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
-  }
+  return LoadBodyTrackerOptions(LoadYamlFile(path), base);
+}
+
+BodyTrackerOptions LoadBodyTrackerOptions(const YamlFile& config, const BodyTrackerOptions& base) {
   BodyTrackerOptions o = base;
-  const Reader r(file);
+  const YamlReader r(config.file);
+  const YAML::Node& root = config.root;
   if (root.IsNull()) return o;  // an empty file keeps the defaults
-  if (!root.IsMap()) r.Fail("(root)", "expected a mapping");
+  if (!root.IsMap()) r.Fail("(root)", "expected a mapping, got " + YamlReader::Describe(root));
   YAML::Node tracker;
   for (const auto& kv : root) {
     // Other keys (complex ones included) are other modules' sections.
@@ -387,12 +312,12 @@ BodyTrackerOptions LoadBodyTrackerOptions(const std::filesystem::path& path,
   }
   if (!tracker || tracker.IsNull()) return o;
 
-  std::map<std::string, Handler> handlers;
-  r.AddFields(o, &handlers);
+  YamlReader::Handlers handlers;
+  AddFields(r, o, &handlers);
   ForEachSection(o, [&](const char* name, auto& section) {
     handlers[name] = [&r, &section](const YAML::Node& n, const std::string& key) {
-      std::map<std::string, Handler> fields;
-      r.AddFields(section, &fields);
+      YamlReader::Handlers fields;
+      AddFields(r, section, &fields);
       r.Map(n, key, fields);
     };
   });

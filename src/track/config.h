@@ -30,15 +30,24 @@
 
 #include "track/body_tracker.h"
 
+namespace pointing {
+struct YamlFile;  // common/yaml_reader.h
+}
+
 namespace pointing::track {
 
 /// The `tracker:` mapping of `path` over `base`; every other top-level key is ignored (another
 /// module's section), and a file without `tracker:` (or an empty one) gives `base`. Every key
 /// inside `tracker:` is optional.
 /// @throws pointing::FileError naming the file and the dotted key (e.g.
-/// `tracker.torso.band_height_m`) for an unreadable or malformed file ("line N"), an unknown key,
-/// a value of the wrong type, or a section that fails its IsValid (`tracker.torso`).
+/// `tracker.torso.band_height_m`) for an unreadable or malformed file ("line L, column C"), an
+/// unknown key, a value of the wrong type, or a section that fails its IsValid (`tracker.torso`).
 BodyTrackerOptions LoadBodyTrackerOptions(const std::filesystem::path& path,
+                                          const BodyTrackerOptions& base = {});
+
+/// The same from a file already parsed (LoadYamlFile), e.g. one shared with the recognizer's
+/// loader (pipeline/config.h).
+BodyTrackerOptions LoadBodyTrackerOptions(const YamlFile& config,
                                           const BodyTrackerOptions& base = {});
 
 /// The options as a `tracker:` mapping in the layout above; LoadBodyTrackerOptions reads it back

@@ -2,7 +2,6 @@
 // printed options are a config file that runs exactly as no config, the tracker's floor comes
 // from scene.yml unless the config's tracker.person sets it, and a bad tracker key exits with 2.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/scratch_dir.h"
+
 namespace fs = std::filesystem;
 
 namespace pointing {
@@ -18,19 +19,10 @@ namespace {
 
 class RobotConfig : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pointing_robot_config_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path Path(const std::string& name) const { return dir_ / name; }
 
   fs::path Write(const std::string& name, const std::string& text) const {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
+    return dir_.Write(name, text);
   }
 
   // Runs the robot on the first `kFrames` frames of the sample; stdout to `out`, stderr to
@@ -52,7 +44,7 @@ class RobotConfig : public ::testing::Test {
 
   // Gesture 2's guidance is at frame 128; 160 frames hold the first two gestures.
   static constexpr int kFrames = 160;
-  fs::path dir_;
+  testing::ScratchDir dir_;
 };
 
 TEST_F(RobotConfig, PrintedConfigRunsLikeNoConfig) {

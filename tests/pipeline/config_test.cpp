@@ -3,25 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
 #include "common/check.h"
+#include "common/yaml_reader.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::pipeline {
 namespace {
 
 class ConfigFile : public ::testing::Test {
  protected:
-  std::filesystem::path Write(const std::string& text) {
-    path_ = std::filesystem::temp_directory_path() /
-            ("pointing_config_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yml");
-    std::ofstream(path_) << text;
-    return path_;
-  }
-  void TearDown() override { std::filesystem::remove(path_); }
-  std::filesystem::path path_;
+  std::filesystem::path Write(const std::string& text) { return dir_.Write("config.yml", text); }
+  testing::ScratchDir dir_;
 };
 
 TEST_F(ConfigFile, PrintedDefaultsReadBackUnchanged) {
@@ -97,8 +91,36 @@ TEST_F(ConfigFile, BadKeysAndValuesNameTheKey) {
   ExpectKeyError(Write("trackers: {seed: 2}\n"), "trackers");  // `tracker` is known, this not
   ExpectKeyError(Write("estimator: finger\n"), "");            // IsValid: unknown estimator
   ExpectKeyError(Write("events: {stable_frames: 0}\n"), "");
-  ExpectKeyError(Write("task: [1, 2\n"), "line 2");
+  ExpectKeyError(Write("task: [1, 2\n"), "line 2, column 1");
   ExpectKeyError("/nonexistent/config.yml", "");
+}
+
+// The shared reader (common/yaml_reader.h) says what it found instead of the expected value.
+TEST_F(ConfigFile, ValueErrorsSayWhatTheyGot) {
+  const auto message = [&](const std::string& text) {
+    try {
+      LoadRecognizerOptions(Write(text));
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("events: {stable_frames: [1]}\n").find("expected an integer, got a list"),
+            std::string::npos);
+  EXPECT_NE(message("task: {angular_tolerance_deg: wide}\n").find("expected a number, got 'wide'"),
+            std::string::npos);
+  EXPECT_NE(message("estimators: 3\n").find("estimators: expected a mapping, got '3'"),
+            std::string::npos);
+}
+
+// pointing-robot parses --config once and hands the parse to both loaders.
+TEST_F(ConfigFile, AParsedFileReadsLikeItsPath) {
+  const auto path = Write("estimator: head_hand\ntask: {angular_tolerance_deg: 4}\ntracker: {}\n");
+  EXPECT_EQ(ToYaml(LoadRecognizerOptions(LoadYamlFile(path))), ToYaml(LoadRecognizerOptions(path)));
+  const YamlFile parsed = LoadYamlFile(path);
+  EXPECT_EQ(ToYaml(ToolRecognizerOptions(&parsed, "projection")),
+            ToYaml(ToolRecognizerOptions(path.string(), "projection")));
+  EXPECT_EQ(ToolRecognizerOptions(nullptr, "").estimator, RecognizerOptions{}.estimator);
 }
 
 TEST_F(ConfigFile, OtherSectionsCanBeAllowed) {

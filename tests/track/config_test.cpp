@@ -2,27 +2,20 @@
 #include "track/config.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "common/check.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::track {
 namespace {
 
 class TrackerConfig : public ::testing::Test {
  protected:
-  std::filesystem::path Write(const std::string& text) {
-    path_ = std::filesystem::temp_directory_path() /
-            ("pointing_tracker_config_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yml");
-    std::ofstream(path_) << text;
-    return path_;
-  }
-  void TearDown() override { std::filesystem::remove(path_); }
+  std::filesystem::path Write(const std::string& text) { return dir_.Write("config.yml", text); }
 
   // The FileError of loading `text`: its key (where) and message.
   FileError ErrorOf(const std::string& text) {
@@ -37,7 +30,7 @@ class TrackerConfig : public ::testing::Test {
     return FileError("", "", "");
   }
 
-  std::filesystem::path path_;
+  testing::ScratchDir dir_;
 };
 
 // At least one field of every section, and of every field type, away from its default.
@@ -196,7 +189,8 @@ TEST_F(TrackerConfig, MalformedYamlNamesTheLine) {
   const FileError e = ErrorOf("estimator: projection\ntracker:\n  seed: [1, 2\n  torso: {}\n");
   EXPECT_EQ(e.where().rfind("line ", 0), 0u) << e.where();
   EXPECT_NE(std::string(e.what()).find("malformed YAML"), std::string::npos) << e.what();
-  EXPECT_EQ(ErrorOf("tracker:\n  seed: 1\n   torso: {}\nz: 1\n").where(), "line 3");
+  EXPECT_EQ(
+      ErrorOf("tracker:\n  seed: 1\n   torso: {}\nz: 1\n").where().rfind("line 3, column ", 0), 0u);
   EXPECT_THROW(LoadBodyTrackerOptions("/nonexistent/config.yml"), FileError);
 }
 

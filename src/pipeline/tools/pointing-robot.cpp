@@ -31,6 +31,7 @@
 #include "common/check.h"
 #include "common/cli.h"
 #include "common/stats.h"
+#include "common/yaml_reader.h"
 #include "dataset/io.h"
 #include "hmm/body.h"
 #include "pipeline/cascade_provider.h"
@@ -191,9 +192,11 @@ int Run(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-robot"));
   spdlog::set_level(vm.count("verbose") ? spdlog::level::debug : spdlog::level::info);
 
-  const std::string config_file = vm.count("config") ? vm["config"].as<std::string>() : "";
+  // One parse of --config feeds both loaders: the recognizer's keys and the `tracker:` section.
+  std::optional<YamlFile> config;
+  if (vm.count("config")) config = LoadYamlFile(vm["config"].as<std::string>());
   const pipeline::RecognizerOptions options = pipeline::ToolRecognizerOptions(
-      config_file, vm.count("estimator") ? vm["estimator"].as<std::string>() : "",
+      config ? &*config : nullptr, vm.count("estimator") ? vm["estimator"].as<std::string>() : "",
       pipeline::OnboardRecognizerOptions());
   const std::string confirm = vm["confirm"].as<std::string>();
   if (confirm != "none" && confirm != "raise-other-hand")
@@ -201,7 +204,7 @@ int Run(int argc, char** argv) {
   // The tracker: built-in defaults (with the scene's floor once it is known), then the file's
   // `tracker:`, then the command line (--seed, --confirm) has the last word (docs/events.md).
   const auto tracker_options_over = [&](track::BodyTrackerOptions o) {
-    if (!config_file.empty()) o = track::LoadBodyTrackerOptions(config_file, o);
+    if (config) o = track::LoadBodyTrackerOptions(*config, o);
     if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
     if (confirm == "raise-other-hand") {
       // SEPO's set-up: a person beside the table at the left border (docs/sepo.md).
