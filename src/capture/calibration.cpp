@@ -21,6 +21,9 @@ namespace {
 // is skipped, its !!opencv-matrix maps are read as plain maps.
 YAML::Node OpenForRead(const std::filesystem::path& yml) {
   if (!std::filesystem::exists(yml)) throw FileError(yml.string(), "", "file not found");
+  // A folder opens as a stream and fails on the first read with std::ios_base::failure.
+  if (std::filesystem::is_directory(yml))
+    throw FileError(yml.string(), "", "cannot read the file: it is a folder");
   std::ifstream in(yml, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (text.find('\0') != std::string::npos) {

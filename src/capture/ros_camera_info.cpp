@@ -7,6 +7,7 @@
 
 #include "capture/calibration.h"
 #include "common/check.h"
+#include "common/yaml_reader.h"
 
 namespace pointing::capture {
 namespace {
@@ -18,91 +19,79 @@ struct CameraInfo {
   cv::Matx34d P;
 };
 
-std::vector<double> ReadMatrix(const YAML::Node& root, const std::string& file,
-                               const std::string& key, int rows, int cols, bool any_cols = false) {
+// Every read goes through YamlReader, so that a node of the wrong kind is a FileError naming the
+// key, never a yaml-cpp exception (BadSubscript, TypedBadConversion, InvalidNode).
+std::vector<double> ReadMatrix(const YamlReader& r, const YAML::Node& root, const std::string& key,
+                               int rows, int cols, bool any_cols = false) {
   const YAML::Node node = root[key];
-  if (!node) throw FileError(file, "key '" + key + "'", "missing");
+  if (!node) r.Fail(key, "missing");
+  if (!node.IsMap())
+    r.Fail(key, "expected a mapping of rows, cols and data, got " + YamlReader::Describe(node));
   const YAML::Node data = node["data"];
-  if (!data || !data.IsSequence()) {
-    throw FileError(file, "key '" + key + ".data'", "missing or not a list");
-  }
+  if (!data || !data.IsSequence()) r.Fail(key + ".data", "missing or not a list");
   if (node["rows"] && node["cols"]) {
-    const int r = node["rows"].as<int>(), c = node["cols"].as<int>();
-    if (r != rows || (!any_cols && c != cols)) {
-      throw FileError(file, "key '" + key + "'",
-                      "expected " + std::to_string(rows) + "x" + std::to_string(cols) +
-                          ", got rows " + std::to_string(r) + " cols " + std::to_string(c));
+    int r_rows = 0, r_cols = 0;
+    r.Read(node["rows"], key + ".rows", &r_rows);
+    r.Read(node["cols"], key + ".cols", &r_cols);
+    if (r_rows != rows || (!any_cols && r_cols != cols)) {
+      r.Fail(key, "expected " + std::to_string(rows) + "x" + std::to_string(cols) + ", got rows " +
+                      std::to_string(r_rows) + " cols " + std::to_string(r_cols));
     }
-    if (any_cols) cols = c;
+    if (any_cols) cols = r_cols;
   } else if (any_cols) {
     cols = static_cast<int>(data.size());
   }
-  if (static_cast<int>(data.size()) != rows * cols) {
-    throw FileError(
-        file, "key '" + key + ".data'",
-        "expected " + std::to_string(rows * cols) + " numbers, got " + std::to_string(data.size()));
+  if (static_cast<long long>(data.size()) != static_cast<long long>(rows) * cols) {
+    r.Fail(key + ".data", "expected " + std::to_string(static_cast<long long>(rows) * cols) +
+                              " numbers, got " + std::to_string(data.size()));
   }
-  std::vector<double> values;
-  for (const auto& v : data) {
-    double x = 0;
-    try {
-      x = v.as<double>();
-    } catch (const YAML::Exception&) {
-      throw FileError(file, "key '" + key + ".data'", "expected numbers");
-    }
-    if (!std::isfinite(x)) throw FileError(file, "key '" + key + ".data'", "non-finite value");
-    values.push_back(x);
+  std::vector<double> values(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const std::string where = key + ".data[" + std::to_string(i) + "]";
+    r.Read(data[i], where, &values[i]);
+    if (!std::isfinite(values[i])) r.Fail(where, "expected a finite number");
   }
   return values;
 }
 
 CameraInfo ReadCameraInfo(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  if (!std::filesystem::exists(path)) throw FileError(file, "", "file not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw FileError(file, "line " + std::to_string(e.mark.line + 1), "not YAML: " + e.msg);
-  }
-  if (!root.IsMap()) throw FileError(file, "", "expected a camera_info YAML map");
+  const YamlFile yaml = LoadYamlFile(path);
+  const YamlReader reader(yaml.file);
+  const YAML::Node& root = yaml.root;
+  if (!root.IsMap())
+    reader.Fail("(root)", "expected a camera_info YAML map, got " + YamlReader::Describe(root));
   CameraInfo info;
-  for (const auto* key : {"image_width", "image_height"}) {
-    if (!root[key]) throw FileError(file, std::string("key '") + key + "'", "missing");
+  for (const char* key : {"image_width", "image_height"}) {
+    if (!root[key]) reader.Fail(key, "missing");
     int v = 0;
-    try {
-      v = root[key].as<int>();
-    } catch (const YAML::Exception&) {
-      throw FileError(file, std::string("key '") + key + "'", "expected an integer");
-    }
-    if (v <= 0) throw FileError(file, std::string("key '") + key + "'", "must be positive");
+    reader.Read(root[key], key, &v);
+    if (v <= 0) reader.Fail(key, "must be positive");
     (std::string(key) == "image_width" ? info.width : info.height) = v;
   }
-  const auto k = ReadMatrix(root, file, "camera_matrix", 3, 3);
-  const auto r = ReadMatrix(root, file, "rectification_matrix", 3, 3);
-  const auto p = ReadMatrix(root, file, "projection_matrix", 3, 4);
-  const auto d = ReadMatrix(root, file, "distortion_coefficients", 1, 5, true);
+  const auto k = ReadMatrix(reader, root, "camera_matrix", 3, 3);
+  const auto r = ReadMatrix(reader, root, "rectification_matrix", 3, 3);
+  const auto p = ReadMatrix(reader, root, "projection_matrix", 3, 4);
+  const auto d = ReadMatrix(reader, root, "distortion_coefficients", 1, 5, true);
   if (const YAML::Node model = root["distortion_model"]) {
-    const std::string m = model.as<std::string>();
-    if (m != "plumb_bob" && m != "rational_polynomial") {
-      throw FileError(file, "key 'distortion_model'",
-                      "expected plumb_bob or rational_polynomial, got '" + m + "'");
-    }
+    std::string m;
+    reader.Read(model, "distortion_model", &m);
+    if (m != "plumb_bob" && m != "rational_polynomial")
+      reader.Fail("distortion_model", "expected plumb_bob or rational_polynomial, got '" + m + "'");
   }
   const int n = static_cast<int>(d.size());
   if (!(n == 4 || n == 5 || n == 8 || n == 12 || n == 14)) {
-    throw FileError(file, "key 'distortion_coefficients'",
-                    "expected 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(n));
+    reader.Fail("distortion_coefficients",
+                "expected 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(n));
   }
   info.K = cv::Matx33d(k.data());
   info.R = cv::Matx33d(r.data());
   info.P = cv::Matx34d(p.data());
   info.D = cv::Mat(d, true).reshape(1, 1);
   if (info.K(0, 0) <= 0 || info.K(1, 1) <= 0) {
-    throw FileError(file, "key 'camera_matrix'", "focal lengths must be positive");
+    reader.Fail("camera_matrix", "focal lengths must be positive");
   }
   if (std::abs(cv::determinant(info.R) - 1.0) > 1e-3) {
-    throw FileError(file, "key 'rectification_matrix'", "expected a rotation (det 1)");
+    reader.Fail("rectification_matrix", "expected a rotation (det 1)");
   }
   return info;
 }
@@ -114,11 +103,10 @@ StereoCalibration LoadRosCameraInfoPair(const std::filesystem::path& left_yml,
   const CameraInfo left = ReadCameraInfo(left_yml);
   const CameraInfo right = ReadCameraInfo(right_yml);
   if (left.width != right.width || left.height != right.height) {
-    throw FileError(right_yml.string(), "key 'image_width'",
-                    "size differs from " + left_yml.string());
+    throw FileError(right_yml.string(), "image_width", "size differs from " + left_yml.string());
   }
   if (right.P(0, 0) <= 0 || right.P(0, 3) == 0) {
-    throw FileError(right_yml.string(), "key 'projection_matrix'",
+    throw FileError(right_yml.string(), "projection_matrix",
                     "expected P[0][3] = -fx * baseline != 0 (the right camera of a pair)");
   }
   // In the rectified frames the right camera sits at T_rect = (P[0][3]/fx', P[1][3]/fy', 0):

@@ -11,6 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/check.h"
+#include "common/yaml_reader.h"
 #include "dataset/csv.h"
 
 namespace pointing::dataset {
@@ -104,18 +105,7 @@ std::string Quote(const std::string& s) {
   throw FileError(file, "key '" + key + "'", what);
 }
 
-YAML::Node LoadYaml(const fs::path& path) {
-  try {
-    return YAML::LoadFile(path.string());
-  } catch (const YAML::BadFile&) {
-    throw FileError(path.string(), "", "cannot open for reading");
-  } catch (const YAML::ParserException& e) {
-    throw FileError(
-        path.string(),
-        "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1),
-        "YAML syntax error: " + e.msg);
-  }
-}
+YAML::Node LoadYaml(const fs::path& path) { return LoadYamlFile(path).root; }
 
 double YamlDouble(const std::string& file, const YAML::Node& node, const std::string& key) {
   if (!node || !node.IsScalar()) YamlFail(file, key, "expected a number");

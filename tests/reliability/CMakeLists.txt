@@ -1,7 +1,7 @@
 # Reliability tests (issue 9).
 # Crashes the fuzzers found, as regressions (fast; also in the sanitizer run).
 pointing_add_test(reliability_parser_test SOURCES parser_regression_test.cpp
-  LIBS pointing::pipeline pointing::hmm pointing::common)
+  LIBS pointing::pipeline pointing::hmm pointing::capture pointing::common)
 # Runtime faults: pointing-robot over rendered fault takes (rendering and tracking about 2,200
 # frames: label slow, not in the sanitizer run).
 if(TARGET pointing-robot)
