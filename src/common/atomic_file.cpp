@@ -11,10 +11,28 @@
 
 namespace pointing {
 
+namespace {
+std::filesystem::path TemporaryBeside(const std::filesystem::path& path) {
+  return path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+}
+}  // namespace
+
+void CheckWritable(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(path.string(), "", "cannot write: it is a folder");
+  const std::filesystem::path tmp = TemporaryBeside(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw FileError(path.string(), "", std::string("cannot write: ") + std::strerror(errno));
+  }
+  std::filesystem::remove(tmp, ec);
+}
+
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::function<void(std::ostream&)>& write) {
-  const std::filesystem::path tmp =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  const std::filesystem::path tmp = TemporaryBeside(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)

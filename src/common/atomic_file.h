@@ -18,6 +18,12 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
 void WriteFileAtomically(const std::filesystem::path& path,
                          const std::function<void(std::ostream&)>& write);
 
+/// Checks up front that WriteFileAtomically(path, ...) can write there: creates and removes the
+/// temporary sibling it would use. For outputs written at the end of a long run (pointing-robot
+/// --tracks), so a bad path fails before the run, not after it.
+/// @throws FileError if the folder is missing or not writable, or `path` is a folder.
+void CheckWritable(const std::filesystem::path& path);
+
 /// Reads a whole text file. @throws FileError if it cannot be opened.
 std::string ReadTextFile(const std::filesystem::path& path);
 

@@ -22,6 +22,17 @@ fs::path TempDir() {
   return d;
 }
 
+TEST(CheckWritable, FailsForAMissingFolderOrAFolderAndLeavesNothingBehind) {
+  const fs::path d = TempDir();
+  EXPECT_NO_THROW(CheckWritable(d / "out.csv"));
+  EXPECT_TRUE(fs::is_empty(d));  // neither the file nor its temporary
+  EXPECT_THROW(CheckWritable(d / "missing" / "out.csv"), FileError);
+  EXPECT_THROW(CheckWritable(d), FileError);
+  WriteFileAtomically(d / "old.csv", std::string("kept"));
+  EXPECT_NO_THROW(CheckWritable(d / "old.csv"));
+  EXPECT_EQ(ReadTextFile(d / "old.csv"), "kept");  // an existing file is not touched
+}
+
 TEST(WriteFileAtomically, WritesAndReadsBack) {
   const fs::path f = TempDir() / "a.txt";
   WriteFileAtomically(f, std::string("hello\n"));

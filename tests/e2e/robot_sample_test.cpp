@@ -137,6 +137,12 @@ TEST(PointingRobot, BadArgumentsExitWithCodeTwo) {
   EXPECT_EQ(exit_code, 2);
   RunRobot("--models /nonexistent_models", &exit_code);
   EXPECT_EQ(exit_code, 2);
+  // Refused before the first frame: no event (before 2026-12-21 --frames -3 ran the whole
+  // sample, and a --tracks path in a missing folder failed only on exit, after the run).
+  EXPECT_TRUE(RunRobot("--frames -3", &exit_code).empty());
+  EXPECT_EQ(exit_code, 2);
+  EXPECT_TRUE(RunRobot("--tracks /nonexistent_folder/tracks.csv", &exit_code).empty());
+  EXPECT_EQ(exit_code, 2);
 }
 
 }  // namespace

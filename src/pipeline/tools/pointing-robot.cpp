@@ -28,6 +28,7 @@
 #include "capture/calibration.h"
 #include "capture/depth.h"
 #include "capture/stereo_source.h"
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "common/cli.h"
 #include "common/stats.h"
@@ -217,6 +218,11 @@ int Run(int argc, char** argv) {
     std::cout << pipeline::ToYaml(options) << track::ToYaml(tracker_options_over({}));
     return 0;
   }
+  if (vm["frames"].as<std::int64_t>() < 0)
+    throw std::invalid_argument("--frames must be >= 0 (0: all frames), not " +
+                                std::to_string(vm["frames"].as<std::int64_t>()));
+  // --tracks is written on exit: a path that cannot take it fails now, not after the run.
+  if (vm.count("tracks")) CheckWritable(vm["tracks"].as<std::string>());
 
   // Source: the shipped sample unless told otherwise.
   std::string uri;
