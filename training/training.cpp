@@ -10,7 +10,9 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
+#include <utility>
 
 #include "common/check.h"
 #include "hmm/body.h"
@@ -125,6 +127,20 @@ std::vector<const dataset::Take*> SelectTakes(const dataset::Dataset& data,
   const std::set<std::string> want(options.subjects.begin(), options.subjects.end());
   const std::set<std::string> drop(options.exclude_subjects.begin(),
                                    options.exclude_subjects.end());
+  // A misspelt name would silently select nothing, or (excluded) leave a test subject in the
+  // training set.
+  std::set<std::string> present;
+  for (const auto& take : data.takes) present.insert(take.subject);
+  for (const auto& [field, names] : {std::pair{"subjects", &want}, {"exclude_subjects", &drop}}) {
+    for (const auto& name : *names) {
+      if (present.count(name)) continue;
+      std::string has;
+      for (const auto& p : present) has += (has.empty() ? "" : ", ") + p;
+      throw std::invalid_argument("TrainOptions." + std::string(field) + ": no subject '" + name +
+                                  "' in the dataset " + data.root.string() + " (it has: " + has +
+                                  ")");
+    }
+  }
   std::vector<const dataset::Take*> out;
   for (const auto& take : data.takes) {
     if (!want.empty() && !want.count(take.subject)) continue;

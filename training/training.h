@@ -86,6 +86,7 @@ hmm::BodyOptions BodyOptionsFor(const dataset::Dataset& data, const dataset::Tak
 
 /// Takes selected by options.subjects / exclude_subjects, labelled ones only; unlabelled takes go
 /// to `skipped` with a reason.
+/// @throws std::invalid_argument for a name in either list that is no subject of `data`.
 std::vector<const dataset::Take*> SelectTakes(const dataset::Dataset& data,
                                               const TrainOptions& options,
                                               std::vector<std::string>* skipped);

@@ -42,6 +42,30 @@ TEST(Training, SelectTakesSkipsUnlabelledTakesAndHonoursSubjectFilters) {
   EXPECT_EQ(SelectTakes(d, o, nullptr).size(), 1u);
 }
 
+// A misspelt subject is an error, not an empty selection or an exclusion that does nothing.
+TEST(Training, SelectTakesRefusesASubjectNotInTheDataset) {
+  dataset::Dataset d;
+  for (const char* s : {"s01", "s02"}) {
+    dataset::Take t;
+    t.subject = s;
+    t.labels = std::vector<dataset::LabelRow>{};
+    d.takes.push_back(t);
+  }
+  TrainOptions o;
+  o.exclude_subjects = {"s1"};
+  try {
+    SelectTakes(d, o, nullptr);
+    FAIL() << "no error for an unknown excluded subject";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("exclude_subjects: no subject 's1'"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("s01, s02"), std::string::npos) << e.what();
+  }
+  o.exclude_subjects.clear();
+  o.subjects = {"s01", "s03"};
+  EXPECT_THROW(SelectTakes(d, o, nullptr), std::invalid_argument);
+}
+
 TEST(Training, HemisphereSampleStateIsWhereTheHeadTargetLineLeavesTheSphere) {
   const Eigen::Vector3d head(0.3, -0.35, 3.0);
   hmm::BodyOptions body;
