@@ -414,6 +414,12 @@ TEST(Tools, BadInputExitsTwoWithOneLine) {
                  dir);
   EXPECT_EQ(calib.exit_code, 2);
   EXPECT_NE(calib.err.find("bad.yml"), std::string::npos) << calib.err;
+
+  // Before 2026-12-21 a negative --frames replayed the whole source.
+  const auto frames = RunCommand(std::string(POINTING_REPLAY_EXE) + " --frames -2", dir);
+  EXPECT_EQ(frames.exit_code, 2);
+  EXPECT_NE(frames.err.find("--frames must be >= 0"), std::string::npos) << frames.err;
+  EXPECT_TRUE(frames.out.empty());
 }
 
 TEST(Tools, ReplayPrintsStatisticsOfATake) {

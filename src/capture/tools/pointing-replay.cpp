@@ -74,7 +74,7 @@ int Run(int argc, char** argv) {
   desc.add_options()("help,h", "show this help")(
       "source", po::value(&uri),
       "source URI (docs/capture.md); default: the shipped sample under data/sample")(
-      "frames", po::value(&max_frames), "stop after N frames")(
+      "frames", po::value(&max_frames), "stop after N frames (0: all)")(
       "calibration", po::value(&calibration_file),
       "calibration.yml (default: the take's own, if any)")(
       "depth", po::value(&depth)->default_value("sgbm"), "none, bm or sgbm")(
@@ -93,6 +93,8 @@ int Run(int argc, char** argv) {
     return 0;
   }
   po::notify(vm);
+  if (max_frames < 0)
+    throw po::error("--frames must be >= 0 (0: all frames), not " + std::to_string(max_frames));
   if (uri.empty()) {
     uri = DefaultSource();
     spdlog::info("no --source: replaying the shipped sample {}", uri);
