@@ -50,42 +50,41 @@ YAML::Node OpenForRead(const std::filesystem::path& yml) {
 
 YAML::Node Key(const YAML::Node& root, const std::string& file, const std::string& key) {
   const YAML::Node node = root[key];
-  if (!node || node.IsNull()) throw FileError(file, "key '" + key + "'", "missing");
+  if (!node || node.IsNull()) throw FileError(file, key, "missing");
   return node;
 }
 
 int AsInt(const YAML::Node& node, const std::string& file, const std::string& key,
           const std::string& expected) {
   try {
-    if (!node.IsScalar()) throw FileError(file, "key '" + key + "'", expected);
+    if (!node.IsScalar()) throw FileError(file, key, expected);
     return node.as<int>();
   } catch (const YAML::Exception&) {
-    throw FileError(file, "key '" + key + "'", expected);
+    throw FileError(file, key, expected);
   }
 }
 
 cv::Mat ReadMat(const YAML::Node& root, const std::string& file, const std::string& key) {
   const YAML::Node node = Key(root, file, key);
-  if (!node.IsMap()) throw FileError(file, "key '" + key + "'", "expected an opencv-matrix");
+  if (!node.IsMap()) throw FileError(file, key, "expected an opencv-matrix");
   const std::string shape = "expected an opencv-matrix with 1..16 rows and cols";
   const YAML::Node rows_node = node["rows"], cols_node = node["cols"], data = node["data"];
-  if (!rows_node || !cols_node) throw FileError(file, "key '" + key + "'", shape);
+  if (!rows_node || !cols_node) throw FileError(file, key, shape);
   const int rows = AsInt(rows_node, file, key, shape);
   const int cols = AsInt(cols_node, file, key, shape);
-  if (rows < 1 || rows > 16 || cols < 1 || cols > 16)
-    throw FileError(file, "key '" + key + "'", shape);
+  if (rows < 1 || rows > 16 || cols < 1 || cols > 16) throw FileError(file, key, shape);
   if (!data || !data.IsSequence() || data.size() != static_cast<std::size_t>(rows * cols)) {
-    throw FileError(file, "key '" + key + "'", "data does not hold rows x cols numbers");
+    throw FileError(file, key, "data does not hold rows x cols numbers");
   }
   cv::Mat m(rows, cols, CV_64F);
   for (int k = 0; k < rows * cols; ++k) {
     try {
       m.at<double>(k / cols, k % cols) = data[k].as<double>();
     } catch (const YAML::Exception&) {
-      throw FileError(file, "key '" + key + "'", "expected an opencv-matrix of numbers");
+      throw FileError(file, key, "expected an opencv-matrix of numbers");
     }
   }
-  if (!cv::checkRange(m)) throw FileError(file, "key '" + key + "'", "holds non-finite values");
+  if (!cv::checkRange(m)) throw FileError(file, key, "holds non-finite values");
   return m;
 }
 
@@ -93,7 +92,7 @@ cv::Matx33d ReadMatx33(const YAML::Node& fs, const std::string& file, const std:
   const cv::Mat m = ReadMat(fs, file, key);
   if (m.rows != 3 || m.cols != 3) {
     throw FileError(
-        file, "key '" + key + "'",
+        file, key,
         "expected a 3x3 matrix, got " + std::to_string(m.rows) + "x" + std::to_string(m.cols));
   }
   return cv::Matx33d(m);
@@ -103,23 +102,21 @@ cv::Mat ReadDistortion(const YAML::Node& fs, const std::string& file, const std:
   cv::Mat m = ReadMat(fs, file, key);
   const int n = static_cast<int>(m.total());
   if ((m.rows != 1 && m.cols != 1) || !(n == 4 || n == 5 || n == 8 || n == 12 || n == 14)) {
-    throw FileError(file, "key '" + key + "'",
-                    "expected 4, 5, 8, 12 or 14 distortion coefficients");
+    throw FileError(file, key, "expected 4, 5, 8, 12 or 14 distortion coefficients");
   }
   return m.reshape(1, 1).clone();
 }
 
 int ReadPositiveInt(const YAML::Node& fs, const std::string& file, const std::string& key) {
   const int v = AsInt(Key(fs, file, key), file, key, "expected an integer");
-  if (v <= 0 || v > 100000)
-    throw FileError(file, "key '" + key + "'", "expected a positive image size");
+  if (v <= 0 || v > 100000) throw FileError(file, key, "expected a positive image size");
   return v;
 }
 
 void CheckIntrinsics(const cv::Matx33d& K, const std::string& file, const std::string& key) {
   if (!(K(0, 0) > 0 && K(1, 1) > 0) || K(2, 2) != 1.0 || K(1, 0) != 0 || K(2, 0) != 0 ||
       K(2, 1) != 0) {
-    throw FileError(file, "key '" + key + "'",
+    throw FileError(file, key,
                     "expected a camera matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0");
   }
 }
@@ -142,21 +139,20 @@ StereoCalibration LoadCalibrationUnchecked(const std::filesystem::path& yml) {
   c.R = ReadMatx33(fs, file, "R");
   const cv::Matx33d RtR = c.R.t() * c.R;
   if (cv::norm(RtR - cv::Matx33d::eye()) > 1e-4 || cv::determinant(c.R) < 0) {
-    throw FileError(file, "key 'R'", "expected a rotation matrix (orthonormal, det +1)");
+    throw FileError(file, "R", "expected a rotation matrix (orthonormal, det +1)");
   }
   const cv::Mat T = ReadMat(fs, file, "T");
-  if (T.total() != 3) throw FileError(file, "key 'T'", "expected a 3-vector (3x1)");
+  if (T.total() != 3) throw FileError(file, "T", "expected a 3-vector (3x1)");
   c.T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
-  if (!(cv::norm(c.T) > 0)) throw FileError(file, "key 'T'", "expected a non-zero baseline");
+  if (!(cv::norm(c.T) > 0)) throw FileError(file, "T", "expected a non-zero baseline");
   const YAML::Node rect = fs["rectified"];
-  if (!rect || rect.IsNull()) throw FileError(file, "key 'rectified'", "missing (expected 0 or 1)");
+  if (!rect || rect.IsNull()) throw FileError(file, "rectified", "missing (expected 0 or 1)");
   const int rect_value = AsInt(rect, file, "rectified", "expected 0 or 1");
-  if (rect_value != 0 && rect_value != 1)
-    throw FileError(file, "key 'rectified'", "expected 0 or 1");
+  if (rect_value != 0 && rect_value != 1) throw FileError(file, "rectified", "expected 0 or 1");
   c.rectified = rect_value == 1;
   if (c.rectified && (cv::countNonZero(c.D1) || cv::countNonZero(c.D2) ||
                       cv::norm(c.R - cv::Matx33d::eye()) > 1e-9)) {
-    throw FileError(file, "key 'rectified'", "rectified: 1 requires D1 = D2 = 0 and R = I");
+    throw FileError(file, "rectified", "rectified: 1 requires D1 = D2 = 0 and R = I");
   }
   return c;
 }

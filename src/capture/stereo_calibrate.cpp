@@ -35,12 +35,12 @@ std::vector<ImagePair> PairsFromList(const fs::path& list) {
   cv::FileNode node = storage["imagelist"];
   if (node.empty()) node = storage.getFirstTopLevelNode();
   if (node.type() != cv::FileNode::SEQ) {
-    throw FileError(list.string(), "key 'imagelist'", "expected a sequence of image names");
+    throw FileError(list.string(), "imagelist", "expected a sequence of image names");
   }
   std::vector<std::string> names;
   for (const auto& item : node) names.push_back(static_cast<std::string>(item));
   if (names.size() % 2 != 0) {
-    throw FileError(list.string(), "key 'imagelist'",
+    throw FileError(list.string(), "imagelist",
                     "expected left, right, left, right, ... (an even count), got " +
                         std::to_string(names.size()));
   }

@@ -33,6 +33,7 @@ void YamlReader::Fail(const std::string& key, const std::string& what) const {
 }
 
 std::string YamlReader::Describe(const YAML::Node& node) {
+  if (!node.IsDefined()) return "nothing (the key is missing)";
   if (node.IsMap()) return "a mapping";
   if (node.IsSequence()) return "a list";
   if (node.IsNull()) return "nothing";
@@ -56,12 +57,13 @@ void YamlReader::Read(const YAML::Node& node, const std::string& key, std::uint6
 }
 
 void YamlReader::Read(const YAML::Node& node, const std::string& key, std::string* value) const {
-  *value = node.IsNull() ? "" : Scalar<std::string>(node, key, "a string");
+  *value = node.IsDefined() && node.IsNull() ? "" : Scalar<std::string>(node, key, "a string");
 }
 
 void YamlReader::Read(const YAML::Node& node, const std::string& key,
                       std::vector<std::string>* value) const {
-  if (!node.IsSequence()) Fail(key, "expected a list of strings, got " + Describe(node));
+  if (!node.IsDefined() || !node.IsSequence())
+    Fail(key, "expected a list of strings, got " + Describe(node));
   value->clear();
   for (std::size_t i = 0; i < node.size(); ++i)
     value->push_back(Scalar<std::string>(node[i], key + "[" + std::to_string(i) + "]", "a string"));
@@ -69,7 +71,7 @@ void YamlReader::Read(const YAML::Node& node, const std::string& key,
 
 void YamlReader::Read(const YAML::Node& node, const std::string& key,
                       std::span<double> values) const {
-  if (!node.IsSequence() || node.size() != values.size())
+  if (!node.IsDefined() || !node.IsSequence() || node.size() != values.size())
     Fail(key,
          "expected a list of " + std::to_string(values.size()) + " numbers, got " + Describe(node));
   for (std::size_t i = 0; i < values.size(); ++i)
@@ -79,7 +81,7 @@ void YamlReader::Read(const YAML::Node& node, const std::string& key,
 void YamlReader::Map(const YAML::Node& node, const std::string& prefix, const Handlers& handlers,
                      bool allow_unknown) const {
   const std::string where = prefix.empty() ? "(root)" : prefix;
-  if (!node.IsMap()) Fail(where, "expected a mapping, got " + Describe(node));
+  if (!node.IsDefined() || !node.IsMap()) Fail(where, "expected a mapping, got " + Describe(node));
   for (const auto& kv : node) {
     if (!kv.first.IsScalar()) Fail(where, "expected plain key names, got a complex key");
     const std::string key = kv.first.Scalar();

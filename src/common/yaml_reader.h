@@ -44,14 +44,16 @@ class YamlReader {
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
 
-  /// "a mapping", "a list", "nothing" or the scalar in quotes: what an error says it got.
+  /// "a mapping", "a list", "nothing", "nothing (the key is missing)" (an undefined node, e.g.
+  /// map["absent"]) or the scalar in quotes: what an error says it got.
   static std::string Describe(const YAML::Node& node);
 
   /// Reads a scalar as T (bool, int, double, std::uint64_t, std::string), or fails with
   /// "expected <expected>, got <Describe(node)>".
   template <class T>
   T Scalar(const YAML::Node& node, const std::string& key, const char* expected) const {
-    if (node.IsScalar()) {
+    // IsDefined first: the type tests throw YAML::InvalidNode on a missing key's node.
+    if (node.IsDefined() && node.IsScalar()) {
       try {
         return node.as<T>();
       } catch (const YAML::Exception&) {

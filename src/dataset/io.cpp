@@ -7,6 +7,7 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "common/atomic_file.h"
@@ -100,36 +101,36 @@ std::string Quote(const std::string& s) {
 
 // --- YAML helpers: every error names the file and the key path. ---
 
+// Keys are dotted paths ("objects[0].center"), as in every YAML file (common/yaml_reader.h).
 [[noreturn]] void YamlFail(const std::string& file, const std::string& key,
                            const std::string& what) {
-  throw FileError(file, "key '" + key + "'", what);
+  YamlReader(file).Fail(key, what);
 }
 
 YAML::Node LoadYaml(const fs::path& path) { return LoadYamlFile(path).root; }
 
 double YamlDouble(const std::string& file, const YAML::Node& node, const std::string& key) {
-  if (!node || !node.IsScalar()) YamlFail(file, key, "expected a number");
   double v = 0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    YamlFail(file, key, "expected a number, got '" + node.Scalar() + "'");
-  }
+  YamlReader(file).Read(node, key, &v);
   if (!std::isfinite(v)) YamlFail(file, key, "expected a finite number");
   return v;
 }
 
 Eigen::Vector3d YamlVec3(const std::string& file, const YAML::Node& node, const std::string& key) {
-  if (!node || !node.IsSequence() || node.size() != 3) {
-    YamlFail(file, key, "expected a list of 3 numbers");
+  Eigen::Vector3d v;
+  YamlReader(file).Read(node, key, std::span<double>(v.data(), 3));
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(v[i]))
+      YamlFail(file, key + "[" + std::to_string(i) + "]", "expected a finite number");
   }
-  return {YamlDouble(file, node[0], key + "[0]"), YamlDouble(file, node[1], key + "[1]"),
-          YamlDouble(file, node[2], key + "[2]")};
+  return v;
 }
 
 std::string YamlString(const std::string& file, const YAML::Node& node, const std::string& key) {
-  if (!node || !node.IsScalar()) YamlFail(file, key, "expected a string");
-  return node.Scalar();
+  std::string v;
+  if (!node.IsDefined() || node.IsNull()) YamlFail(file, key, "expected a string, got nothing");
+  YamlReader(file).Read(node, key, &v);
+  return v;
 }
 
 Eigen::Vector3d UnitOrFail(const std::string& file, const Eigen::Vector3d& v,

@@ -63,6 +63,18 @@ void ExpectFileError(F&& f, const std::string& file, const std::string& key) {
   }
 }
 
+// The error's key (FileError::where) is exactly `key`.
+template <typename F>
+void ExpectKeyError(F&& f, const std::string& file, const std::string& key) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_NE(e.file().find(file), std::string::npos) << e.what();
+    EXPECT_EQ(e.where(), key) << e.what();
+  }
+}
+
 TEST(CalibrationFile, RoundTripsExactly) {
   const fs::path f = TempFile("round.yml");
   const StereoCalibration a = Example();
@@ -94,9 +106,9 @@ TEST(CalibrationFile, IsReadableByPlainOpenCvFileStorage) {
 TEST(CalibrationFile, MissingKeyIsNamed) {
   const fs::path f = TempFile("missing.yml");
   WriteWithKey(f, "T", "");
-  ExpectFileError([&] { LoadCalibration(f); }, "missing.yml", "'T'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "missing.yml", "T");
   WriteWithKey(f, "rectified", "");
-  ExpectFileError([&] { LoadCalibration(f); }, "missing.yml", "'rectified'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "missing.yml", "rectified");
 }
 
 TEST(CalibrationFile, WrongMatrixSizeIsNamed) {
@@ -104,7 +116,7 @@ TEST(CalibrationFile, WrongMatrixSizeIsNamed) {
   WriteWithKey(
       f, "K2",
       "K2: !!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n   data: [ 1., 0., 0., 1. ]");
-  ExpectFileError([&] { LoadCalibration(f); }, "size.yml", "'K2'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "size.yml", "K2");
 }
 
 TEST(CalibrationFile, NonFiniteValuesAreNamed) {
@@ -112,13 +124,13 @@ TEST(CalibrationFile, NonFiniteValuesAreNamed) {
   WriteWithKey(
       f, "D1",
       "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ .nan, 0., 0., 0., 0. ]");
-  ExpectFileError([&] { LoadCalibration(f); }, "nan.yml", "'D1'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "nan.yml", "D1");
 }
 
 TEST(CalibrationFile, RectifiedRequiresNoDistortion) {
   const fs::path f = TempFile("rect.yml");
   WriteWithKey(f, "rectified", "rectified: 1");
-  ExpectFileError([&] { LoadCalibration(f); }, "rect.yml", "'rectified'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "rect.yml", "rectified");
 }
 
 TEST(CalibrationFile, NotARotationIsNamed) {
@@ -126,7 +138,7 @@ TEST(CalibrationFile, NotARotationIsNamed) {
   WriteWithKey(f, "R",
                "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 2., 0., 0., 0., "
                "1., 0., 0., 0., 1. ]");
-  ExpectFileError([&] { LoadCalibration(f); }, "rot.yml", "'R'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "rot.yml", "R");
 }
 
 TEST(CalibrationFile, MissingOrGarbageFileIsNamed) {
@@ -160,9 +172,9 @@ TEST(CalibrationFile, AbsurdMatrixSizeIsRejectedBeforeAllocation) {
   const fs::path f = TempFile("huge.yml");
   WriteWithKey(f, "K1",
                "K1: !!opencv-matrix\n   rows: 3000000000\n   cols: 3\n   dt: d\n   data: [ 1. ]");
-  ExpectFileError([&] { LoadCalibration(f); }, "huge.yml", "'K1'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1");
   WriteWithKey(f, "K1", "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1. ]");
-  ExpectFileError([&] { LoadCalibration(f); }, "huge.yml", "'K1'");
+  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1");
 }
 
 // Found by fuzzing: a NUL byte made OpenCV's YAML parser loop forever.

@@ -87,6 +87,17 @@ TEST(YamlReader, ReadsEachTypeAndSaysWhatItGotOtherwise) {
   EXPECT_EQ(message([&] { r.Read(n["l"], "l", &s); }), "cfg.yml: l: expected a string, got a list");
   EXPECT_EQ(message([&] { r.Read(n["s"], "s", &l); }),
             "cfg.yml: s: expected a list of strings, got 'text'");
+  // A missing key's node (yaml-cpp's "zombie") throws YAML::InvalidNode on any type test.
+  EXPECT_EQ(message([&] { r.Read(n["absent"], "absent", &d); }),
+            "cfg.yml: absent: expected a number, got nothing (the key is missing)");
+  EXPECT_EQ(message([&] { r.Read(n["absent"], "absent", &s); }),
+            "cfg.yml: absent: expected a string, got nothing (the key is missing)");
+  EXPECT_EQ(message([&] { r.Read(n["absent"], "absent", &l); }),
+            "cfg.yml: absent: expected a list of strings, got nothing (the key is missing)");
+  EXPECT_EQ(message([&] { r.Read(n["absent"], "absent", std::span<double>(v)); }),
+            "cfg.yml: absent: expected a list of 3 numbers, got nothing (the key is missing)");
+  EXPECT_EQ(message([&] { r.Map(n["absent"], "absent", {}); }),
+            "cfg.yml: absent: expected a mapping, got nothing (the key is missing)");
   std::array<double, 2> two{};
   EXPECT_EQ(message([&] { r.Read(n["v"], "v", two); }),
             "cfg.yml: v: expected a list of 2 numbers, got a list");

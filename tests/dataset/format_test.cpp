@@ -113,6 +113,16 @@ TEST(Scene, MalformedFilesNameTheKey) {
         "format_version: 1\nobjects:\n  - {id: a, center: [1, 2, 3], size: [1, 1, 1]}\n"
         "  - {id: a, center: [1, 2, 3], size: [1, 1, 1]}\n");
   ExpectFileError([&] { ReadScene(d / "s.yml"); }, {"objects[1].id", "duplicate"});
+  // Missing keys and values of the wrong kind say what they got (common/yaml_reader.h).
+  Write(d / "s.yml", "format_version: 1\nobjects:\n  - {id: a, size: [1, 1, 1]}\n");
+  ExpectFileError([&] { ReadScene(d / "s.yml"); }, {"objects[0].center", "the key is missing"});
+  Write(d / "s.yml", "format_version: 1\nfloor: {point: [0, 1, 0]}\n");
+  ExpectFileError([&] { ReadScene(d / "s.yml"); }, {"floor.normal", "the key is missing"});
+  Write(d / "s.yml", "format_version: 1\ncamera_pose: {height_m: [1]}\n");
+  ExpectFileError([&] { ReadScene(d / "s.yml"); },
+                  {"camera_pose.height_m", "expected a number, got a list"});
+  Write(d / "s.yml", "format_version: 1\nobjects:\n  - {center: [1, 2, 3], size: [1, 1, 1]}\n");
+  ExpectFileError([&] { ReadScene(d / "s.yml"); }, {"objects[0].id", "expected a string"});
 }
 
 TEST(Tracks, ReadsEmptyFieldsAsNotObserved) {
