@@ -6,24 +6,16 @@
 #include <stdexcept>
 
 #include "common/check.h"
+#include "support/scratch_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace pointing {
 namespace {
 
-fs::path TempDir() {
-  fs::path d =
-      fs::temp_directory_path() /
-      ("pointing_common_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-       "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 TEST(CheckWritable, FailsForAMissingFolderOrAFolderAndLeavesNothingBehind) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   EXPECT_NO_THROW(CheckWritable(d / "out.csv"));
   EXPECT_TRUE(fs::is_empty(d));  // neither the file nor its temporary
   EXPECT_THROW(CheckWritable(d / "missing" / "out.csv"), FileError);
@@ -34,13 +26,15 @@ TEST(CheckWritable, FailsForAMissingFolderOrAFolderAndLeavesNothingBehind) {
 }
 
 TEST(WriteFileAtomically, WritesAndReadsBack) {
-  const fs::path f = TempDir() / "a.txt";
+  const testing::ScratchDir scratch;
+  const fs::path f = scratch / "a.txt";
   WriteFileAtomically(f, std::string("hello\n"));
   EXPECT_EQ(ReadTextFile(f), "hello\n");
 }
 
 TEST(WriteFileAtomically, FailedWriteLeavesOldFileAndNoTemporary) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   const fs::path f = d / "a.txt";
   WriteFileAtomically(f, std::string("old"));
   EXPECT_THROW(WriteFileAtomically(f,

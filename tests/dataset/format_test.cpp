@@ -7,20 +7,12 @@
 
 #include "common/check.h"
 #include "dataset/io.h"
+#include "support/scratch_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace pointing::dataset {
 namespace {
-
-fs::path TempDir() {
-  fs::path d = fs::temp_directory_path() /
-               ("pointing_dataset_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 void Write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -58,7 +50,8 @@ constexpr const char* kTracks =
     "2,0.2,,,,-0.2,0.2,2.9,0.4,-0.1,2.6\n";
 
 TEST(Scene, ReadsTheSpecificationExample) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "scene.yml", kSceneExample);
   const Scene s = ReadScene(d / "scene.yml");
   EXPECT_EQ(s.format_version, 1);
@@ -77,7 +70,8 @@ TEST(Scene, ReadsTheSpecificationExample) {
 }
 
 TEST(Scene, RoundTrips) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "a.yml", kSceneExample);
   const Scene a = ReadScene(d / "a.yml");
   WriteScene(d / "b.yml", a);
@@ -93,7 +87,8 @@ TEST(Scene, RoundTrips) {
 }
 
 TEST(Scene, MalformedFilesNameTheKey) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "s.yml", "format_version: 2\n");
   ExpectFileError([&] { ReadScene(d / "s.yml"); }, {"s.yml", "format_version"});
   Write(d / "s.yml", "objects: []\n");
@@ -126,7 +121,8 @@ TEST(Scene, MalformedFilesNameTheKey) {
 }
 
 TEST(Tracks, ReadsEmptyFieldsAsNotObserved) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "tracks.csv", kTracks);
   bool shoulders = true, elbows = true;
   const auto rows = ReadTracks(d / "tracks.csv", &shoulders, &elbows);
@@ -141,7 +137,8 @@ TEST(Tracks, ReadsEmptyFieldsAsNotObserved) {
 }
 
 TEST(Tracks, OptionalColumnsAndUnknownColumnsAndAnyOrder) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "tracks.csv",
         "time_s,frame,confidence,right_hand_x,right_hand_y,right_hand_z,head_x,head_y,head_z,left_"
         "hand_x,"
@@ -160,7 +157,8 @@ TEST(Tracks, OptionalColumnsAndUnknownColumnsAndAnyOrder) {
 }
 
 TEST(Tracks, RoundTripIsExact) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   std::vector<TrackRow> rows(2);
   rows[0].frame = 0;
   rows[0].time_s = 0.1 + 0.2;  // not exactly representable in short decimal
@@ -182,7 +180,8 @@ TEST(Tracks, RoundTripIsExact) {
 }
 
 TEST(Tracks, MalformedFilesNameLineAndColumn) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "tracks.csv",
         "frame,time_s,head_x,head_y,head_z,left_hand_x,left_hand_y,left_hand_z\n");
   ExpectFileError([&] { ReadTracks(d / "tracks.csv"); }, {"tracks.csv", "right_hand_x"});
@@ -202,7 +201,8 @@ TEST(Tracks, MalformedFilesNameLineAndColumn) {
 }
 
 TEST(Labels, ReadsEveryPhaseTaskHandAndScale) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "labels.csv",
         "frame,phase,task,target,target_x,target_y,target_z,hand,scale,gesture\n"
         "0,non_gesture,none,,,,,none,none,\n"
@@ -239,7 +239,8 @@ TEST(Labels, ReadsEveryPhaseTaskHandAndScale) {
 }
 
 TEST(Labels, UnknownPhaseIsNamed) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "labels.csv",
         "frame,phase,task,target,target_x,target_y,target_z,hand,scale\n"
         "0,pointing,none,,,,,none,none\n");
@@ -252,7 +253,8 @@ TEST(Labels, UnknownPhaseIsNamed) {
 }
 
 TEST(Frames, StereoAndRgbdColumns) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(d / "frames.csv",
         "frame,time_s,left,right\n0,0.0,left/000000.png,right/000000.png\n1,0.1,left/"
         "000001.png,right/000001.png\n");
@@ -271,7 +273,8 @@ TEST(Frames, StereoAndRgbdColumns) {
 }
 
 TEST(Meta, ReadsKnownAndFreeKeys) {
-  const fs::path d = TempDir();
+  const testing::ScratchDir scratch_d;
+  const fs::path d = scratch_d.path();
   Write(
       d / "meta.yml",
       "subject: s01\nfps: 10\nhandedness: left\nheight_m: 1.72\nnotes: walked in from the left\n");
@@ -286,7 +289,8 @@ TEST(Meta, ReadsKnownAndFreeKeys) {
 }
 
 TEST(Dataset, ReadsTakesAndAppliesSceneOverrides) {
-  const fs::path root = TempDir();
+  const testing::ScratchDir scratch_root;
+  const fs::path root = scratch_root.path();
   Write(root / "scene.yml", kSceneExample);
   Write(root / "s02" / "take_b" / "tracks.csv", kTracks);
   Write(root / "s01" / "take_a" / "tracks.csv", kTracks);
@@ -310,7 +314,8 @@ TEST(Dataset, ReadsTakesAndAppliesSceneOverrides) {
 }
 
 TEST(Take, LabelsMustReferToTrackedFrames) {
-  const fs::path d = TempDir() / "s" / "t";
+  const testing::ScratchDir scratch;
+  const fs::path d = scratch.path() / "s" / "t";
   Write(d / "tracks.csv", kTracks);
   Write(d / "labels.csv",
         "frame,phase,task,target,target_x,target_y,target_z,hand,scale\n9,non_gesture,none,,,,,"
@@ -319,7 +324,8 @@ TEST(Take, LabelsMustReferToTrackedFrames) {
 }
 
 TEST(Take, WriteTakeRoundTrips) {
-  const fs::path d = TempDir() / "s01" / "t0";
+  const testing::ScratchDir scratch;
+  const fs::path d = scratch.path() / "s01" / "t0";
   Take take;
   take.dir = d;
   take.tracks.resize(3);

@@ -10,6 +10,7 @@
 
 #include "eval/evaluate.h"
 #include "eval/report.h"
+#include "support/scratch_dir.h"
 #include "synthetic_takes.h"
 #include "training/training.h"
 
@@ -17,13 +18,6 @@ namespace pointing::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pointing_eval_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 TEST(CrossValidate, EachSubjectIsTestedOnceByModelsTrainedWithoutIt) {
   const dataset::Dataset data = testing::MakeDataset(3);
@@ -171,7 +165,8 @@ TEST(Report, WritesEveryFile) {
   const dataset::Dataset data = testing::MakeDataset(2);
   const Models models = MakeTrainer()(data, {"s1", "s2"});
   const EvalSummary summary = ScoreModels(data, models);
-  const fs::path dir = TempDir("report");
+  const pointing::testing::ScratchDir scratch_dir("report");
+  const fs::path dir = scratch_dir.path();
   ReportOptions ro;
   ro.plots = false;
   const ReportSummary written = WriteReport(dir, summary, EvalOptions{}, "pointing-eval test", ro);
@@ -204,7 +199,6 @@ TEST(Report, WritesEveryFile) {
   }
   EXPECT_GE(sessions, 1);
   EXPECT_EQ(session_frames, summary.overall.frames);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -6,22 +6,18 @@
 #include "dataset/io.h"
 #include "sim/check.h"
 #include "sim/simulator.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pointing_sim_test_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
 // The difficulty the issue asks for: with tracker noise at 320x240, the plain head-hand line is
 // within +-30 % of the paper's errors (Sec. 6.2: 14.6 deg large, 37.2 deg small).
 TEST(Check, HeadHandErrorsMatchThePaper) {
-  const fs::path root = TempDir("corpus");
+  const testing::ScratchDir scratch_root("corpus");
+  const fs::path root = scratch_root.path();
   SimulatorOptions o;  // 12 subjects, markers + 2 cascade takes
   const SimulationSummary summary = Simulator(o).Write(root);
   EXPECT_GE(summary.stage1_gestures, 2000);
@@ -32,7 +28,6 @@ TEST(Check, HeadHandErrorsMatchThePaper) {
   EXPECT_NEAR(small.head_hand_deg, 37.2, 0.3 * 37.2);
   EXPECT_GT(large.gestures, 1000);
   EXPECT_GT(small.gestures, 400);
-  fs::remove_all(root);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "dataset/io.h"
 #include "sim/renderer.h"
 #include "sim/simulator.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::sim {
 namespace {
@@ -199,8 +200,8 @@ TEST(Renderer, StereoMatcherRecoversTheTrueDepthOfThePerson) {
 }
 
 TEST(Renderer, RenderedTakePassesTheFormatReader) {
-  const fs::path root = fs::temp_directory_path() / "pointing_sim_render_take";
-  fs::remove_all(root);
+  const pointing::testing::ScratchDir scratch;
+  const fs::path root = scratch.path();
   SimulatorOptions o;
   o.subjects = 1;
   o.markers = false;
@@ -229,7 +230,6 @@ TEST(Renderer, RenderedTakePassesTheFormatReader) {
   cv::minMaxLoc(mask, nullptr, &max_value);
   EXPECT_LE(max_value, 5.0);
   EXPECT_GT(cv::countNonZero(mask == kMaskFace), 30);
-  fs::remove_all(root);
 }
 
 }  // namespace

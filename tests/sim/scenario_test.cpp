@@ -9,6 +9,7 @@
 #include "dataset/io.h"
 #include "sim/renderer.h"
 #include "sim/simulator.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::sim {
 namespace {
@@ -233,8 +234,8 @@ TEST(Scenario, RenderedFaultFramesShowTheFault) {
 }
 
 TEST(Scenario, WritesFaultsCsvAndTheScenarioInMeta) {
-  const fs::path dir = fs::temp_directory_path() / "pointing_scenario_test";
-  fs::remove_all(dir);
+  const pointing::testing::ScratchDir scratch;
+  const fs::path dir = scratch.path();
   SimulatorOptions o = FaultOptions(Scenario::kCrossing);
   o.subjects = 1;
   const Simulator sim(o);
@@ -244,7 +245,6 @@ TEST(Scenario, WritesFaultsCsvAndTheScenarioInMeta) {
   EXPECT_EQ(data.takes[0].meta->extra.at("scenario"), "crossing");
   const std::string faults = ReadTextFile(dir / "s01" / "cascade_01" / "faults.csv");
   EXPECT_EQ(faults.rfind("kind,start_s,end_s\ncrossing,", 0), 0u) << faults;
-  fs::remove_all(dir);
 }
 
 }  // namespace

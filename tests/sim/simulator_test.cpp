@@ -14,17 +14,12 @@
 #include "sim/check.h"
 #include "sim/noise.h"
 #include "sim/simulator.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pointing_sim_test_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -43,7 +38,10 @@ SimulatorOptions SmallOptions() {
 }
 
 TEST(Simulator, SameSeedGivesIdenticalFiles) {
-  const fs::path a = TempDir("det_a"), b = TempDir("det_b");
+  const testing::ScratchDir scratch_a("det_a");
+  const fs::path a = scratch_a.path();
+  const testing::ScratchDir scratch_b("det_b");
+  const fs::path b = scratch_b.path();
   Simulator(SmallOptions()).Write(a);
   Simulator(SmallOptions()).Write(b);
   std::set<fs::path> files;
@@ -57,13 +55,15 @@ TEST(Simulator, SameSeedGivesIdenticalFiles) {
   }
   SimulatorOptions other = SmallOptions();
   other.seed = 8;
-  const fs::path c = TempDir("det_c");
+  const testing::ScratchDir scratch_c("det_c");
+  const fs::path c = scratch_c.path();
   Simulator(other).Write(c);
   EXPECT_NE(Slurp(a / "s01/cascade_01/tracks_gt.csv"), Slurp(c / "s01/cascade_01/tracks_gt.csv"));
 }
 
 TEST(Simulator, EveryFilePassesTheFormatReader) {
-  const fs::path root = TempDir("reader");
+  const testing::ScratchDir scratch_root("reader");
+  const fs::path root = scratch_root.path();
   SimulatorOptions o = SmallOptions();
   o.joints = true;
   const SimulationSummary summary = Simulator(o).Write(root);
@@ -269,7 +269,8 @@ TEST(World, CameraAndRoom) {
   EXPECT_EQ(cam.focal_px, 400.0);
   EXPECT_EQ(StereoCameraModel::FromString("640x480").focal_px, 800.0);
   EXPECT_THROW(StereoCameraModel::FromString("800x600"), std::invalid_argument);
-  const fs::path dir = TempDir("calib");
+  const testing::ScratchDir scratch_dir("calib");
+  const fs::path dir = scratch_dir.path();
   fs::create_directories(dir);
   capture::SaveCalibration(dir / "calibration.yml", cam.ToCalibration());
   const capture::StereoCalibration c = capture::LoadCalibration(dir / "calibration.yml");
