@@ -4,11 +4,11 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "common/atomic_file.h"
 #include "common/check.h"
+#include "common/yaml_reader.h"
 
 namespace pointing::hmm {
 namespace {
@@ -79,25 +79,20 @@ YAML::Emitter& Begin(YAML::Emitter& e, const char* kind) {
 
 // ---------------------------------------------------------------- reading
 
+// The model files' schema on top of the shared YAML reader (common/yaml_reader.h): keys are
+// dotted paths ("stage1.emissions[3].weights"), every error a FileError naming the file.
 class Reader {
  public:
-  explicit Reader(std::filesystem::path file) : file_(std::move(file)) {}
+  explicit Reader(const std::filesystem::path& file) : file_(file), yaml_(file.string()) {}
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw FileError(file_.string(), key, what);
+    yaml_.Fail(key, what);
   }
 
   YAML::Node Root() const {
-    const std::string text = ReadTextFile(file_);
-    try {
-      YAML::Node n = YAML::Load(text);
-      if (!n.IsMap()) Fail("", "expected a YAML map at the top level");
-      return n;
-    } catch (const YAML::Exception& ex) {
-      std::ostringstream os;
-      os << "line " << ex.mark.line + 1 << ", column " << ex.mark.column + 1;
-      Fail(os.str(), std::string("invalid YAML: ") + ex.msg);
-    }
+    YAML::Node n = LoadYamlFile(file_).root;
+    if (!n.IsMap()) Fail("", "expected a YAML map at the top level");
+    return n;
   }
 
   YAML::Node Get(const YAML::Node& map, const std::string& key, const std::string& path) const {
@@ -115,27 +110,18 @@ class Reader {
   }
 
   double Double(const YAML::Node& n, const std::string& path) const {
-    try {
-      const double v = n.as<double>();
-      if (!std::isfinite(v)) Fail(path, "expected a finite number");
-      return v;
-    } catch (const YAML::Exception&) {
-      Fail(path, "expected a number");
-    }
+    double v = 0;
+    yaml_.Read(n, path, &v);
+    if (!std::isfinite(v)) Fail(path, "expected a finite number");
+    return v;
   }
   int Int(const YAML::Node& n, const std::string& path) const {
-    try {
-      return n.as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(path, "expected an integer");
-    }
+    int v = 0;
+    yaml_.Read(n, path, &v);
+    return v;
   }
   std::string String(const YAML::Node& n, const std::string& path) const {
-    try {
-      return n.as<std::string>();
-    } catch (const YAML::Exception&) {
-      Fail(path, "expected a string");
-    }
+    return yaml_.Scalar<std::string>(n, path, "a string");
   }
   Eigen::VectorXd Vector(const YAML::Node& n, const std::string& path, int size) const {
     if (!n.IsSequence()) Fail(path, "expected a list of " + std::to_string(size) + " numbers");
@@ -242,6 +228,7 @@ class Reader {
 
  private:
   std::filesystem::path file_;
+  YamlReader yaml_;
 };
 
 }  // namespace
