@@ -1,7 +1,7 @@
 // Reading YAML files into options structs, with errors that name the file and the dotted key
 // (pointing::FileError). Shared by the recognizer's and the tracker's loaders (pipeline/config.h,
-// track/config.h) and the ROS camera_info reader (capture/calibration.h), so all of them word
-// their errors the same way:
+// track/config.h), scene.yml and meta.yml (dataset/io.h), the model files (hmm/model_io.h) and the
+// ROS camera_info reader (capture/calibration.h), so all of them word their errors the same way:
 //
 //   cfg.yml: line 3, column 9: malformed YAML: ...
 //   cfg.yml: tracker.torso.band_heigth_m: unknown key (known: band_half_width_ratio, ...)
