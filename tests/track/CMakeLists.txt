@@ -18,3 +18,10 @@ pointing_add_test(track_fault_test
   SOURCES rendered_fault_test.cpp
   LIBS pointing::track pointing::detect pointing::sim pointing::dataset spdlog::spdlog ${OpenCV_LIBS}
   LABELS slow TIMEOUT 900)
+# The pointing-track tool on the shipped sample.
+if(TARGET pointing-track)
+  pointing_add_test(track_cli_test SOURCES cli_test.cpp LIBS pointing::dataset)
+  target_compile_definitions(track_cli_test PRIVATE
+    POINTING_TRACK_BIN="$<TARGET_FILE:pointing-track>")
+  add_dependencies(track_cli_test pointing-track)
+endif()

@@ -21,6 +21,7 @@
 
 #include "capture/calibration.h"
 #include "capture/stereo_source.h"
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "common/stats.h"
 #include "dataset/io.h"
@@ -81,6 +82,11 @@ int Run(int argc, char** argv) {
   po::notify(vm);
   spdlog::set_default_logger(spdlog::stderr_color_mt("pointing-track"));
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  if (max_frames < 0)
+    throw po::error("--frames must be >= 0 (0: all frames), not " + std::to_string(max_frames));
+  // tracks.csv is written after the last frame: a folder that cannot take it fails now.
+  std::filesystem::create_directories(out_dir);
+  pointing::CheckWritable(std::filesystem::path(out_dir) / "tracks.csv");
 
   pointing::capture::SourceOptions source_options;
   source_options.realtime = false;  // offline dump: as fast as possible (?realtime=1 overrides)
@@ -184,7 +190,6 @@ int Run(int argc, char** argv) {
     }
     rows.push_back(row);
   }
-  std::filesystem::create_directories(out_dir);
   pointing::dataset::TrackWriteOptions write_options;
   write_options.shoulders = true;
   write_options.elbows = true;

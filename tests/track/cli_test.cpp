@@ -1,0 +1,43 @@
+// pointing-track as a user runs it on the shipped sample: a few frames to tracks.csv, and bad
+// arguments refused with exit code 2 before the first frame.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "dataset/io.h"
+#include "support/scratch_dir.h"
+
+namespace pointing {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunTrack(const std::string& arguments, const fs::path& err) {
+  const std::string take = std::string(POINTING_SOURCE_DIR) + "/data/sample/s01/take01";
+  const std::string command = std::string(POINTING_TRACK_BIN) + " --source recording:" + take +
+                              " " + arguments + " > /dev/null 2> " + err.string();
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(PointingTrack, WritesOneRowPerFrame) {
+  const testing::ScratchDir dir;
+  ASSERT_EQ(RunTrack("--frames 5 --out " + (dir / "out").string(), dir / "err.txt"), 0);
+  EXPECT_EQ(dataset::ReadTracks(dir / "out" / "tracks.csv").size(), 5u);
+}
+
+TEST(PointingTrack, BadArgumentsExitWithTwoBeforeTracking) {
+  // Before 2026-12-21 --frames -3 tracked the whole sample.
+  const testing::ScratchDir dir;
+  EXPECT_EQ(RunTrack("--frames -3 --out " + (dir / "out").string(), dir / "err.txt"), 2);
+  EXPECT_FALSE(fs::exists(dir / "out" / "tracks.csv"));
+  // --out naming a file, not a folder.
+  const fs::path file = dir.Write("a_file", "x");
+  EXPECT_EQ(RunTrack("--frames 5 --out " + file.string(), dir / "err.txt"), 2);
+}
+
+}  // namespace
+}  // namespace pointing
