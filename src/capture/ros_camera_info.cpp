@@ -46,11 +46,8 @@ std::vector<double> ReadMatrix(const YamlReader& r, const YAML::Node& root, cons
                               " numbers, got " + std::to_string(data.size()));
   }
   std::vector<double> values(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    const std::string where = key + ".data[" + std::to_string(i) + "]";
-    r.Read(data[i], where, &values[i]);
-    if (!std::isfinite(values[i])) r.Fail(where, "expected a finite number");
-  }
+  for (std::size_t i = 0; i < data.size(); ++i)
+    values[i] = r.Finite(data[i], key + ".data[" + std::to_string(i) + "]");
   return values;
 }
 

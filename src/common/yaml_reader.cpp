@@ -1,5 +1,6 @@
 #include "common/yaml_reader.h"
 
+#include <cmath>
 #include <ios>
 
 #include "common/check.h"
@@ -50,6 +51,13 @@ void YamlReader::Read(const YAML::Node& node, const std::string& key, int* value
 
 void YamlReader::Read(const YAML::Node& node, const std::string& key, double* value) const {
   *value = Scalar<double>(node, key, "a number");
+}
+
+double YamlReader::Finite(const YAML::Node& node, const std::string& key) const {
+  double v = 0;
+  Read(node, key, &v);
+  if (!std::isfinite(v)) Fail(key, "expected a finite number");
+  return v;
 }
 
 void YamlReader::Read(const YAML::Node& node, const std::string& key, std::uint64_t* value) const {

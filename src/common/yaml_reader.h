@@ -70,6 +70,9 @@ class YamlReader {
   /// A null node (`key:` with nothing after it) reads as "".
   void Read(const YAML::Node& node, const std::string& key, std::string* value) const;
   void Read(const YAML::Node& node, const std::string& key, std::vector<std::string>* value) const;
+  /// A number that must be finite (no .inf / .nan): "expected a finite number" otherwise. The
+  /// plain double overload above accepts them, as options may.
+  double Finite(const YAML::Node& node, const std::string& key) const;
   /// A list of exactly values.size() numbers (a fixed-size vector: a point, a normal).
   void Read(const YAML::Node& node, const std::string& key, std::span<double> values) const;
 

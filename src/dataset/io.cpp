@@ -110,10 +110,7 @@ std::string Quote(const std::string& s) {
 YAML::Node LoadYaml(const fs::path& path) { return LoadYamlFile(path).root; }
 
 double YamlDouble(const std::string& file, const YAML::Node& node, const std::string& key) {
-  double v = 0;
-  YamlReader(file).Read(node, key, &v);
-  if (!std::isfinite(v)) YamlFail(file, key, "expected a finite number");
-  return v;
+  return YamlReader(file).Finite(node, key);
 }
 
 Eigen::Vector3d YamlVec3(const std::string& file, const YAML::Node& node, const std::string& key) {

@@ -83,14 +83,14 @@ YAML::Emitter& Begin(YAML::Emitter& e, const char* kind) {
 // dotted paths ("stage1.emissions[3].weights"), every error a FileError naming the file.
 class Reader {
  public:
-  explicit Reader(const std::filesystem::path& file) : file_(file), yaml_(file.string()) {}
+  explicit Reader(const std::filesystem::path& file) : yaml_(file.string()) {}
 
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
     yaml_.Fail(key, what);
   }
 
   YAML::Node Root() const {
-    YAML::Node n = LoadYamlFile(file_).root;
+    YAML::Node n = LoadYamlFile(yaml_.file()).root;
     if (!n.IsMap()) Fail("", "expected a YAML map at the top level");
     return n;
   }
@@ -110,10 +110,7 @@ class Reader {
   }
 
   double Double(const YAML::Node& n, const std::string& path) const {
-    double v = 0;
-    yaml_.Read(n, path, &v);
-    if (!std::isfinite(v)) Fail(path, "expected a finite number");
-    return v;
+    return yaml_.Finite(n, path);
   }
   int Int(const YAML::Node& n, const std::string& path) const {
     int v = 0;
@@ -227,7 +224,6 @@ class Reader {
   }
 
  private:
-  std::filesystem::path file_;
   YamlReader yaml_;
 };
 

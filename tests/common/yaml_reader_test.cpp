@@ -105,6 +105,17 @@ TEST(YamlReader, ReadsEachTypeAndSaysWhatItGotOtherwise) {
             "cfg.yml: p: expected a list of 3 numbers, got a list");
 }
 
+TEST(YamlReader, FiniteRefusesInfinityAndNan) {
+  const YamlReader r("cfg.yml");
+  EXPECT_DOUBLE_EQ(r.Finite(YAML::Load("2.5"), "x"), 2.5);
+  for (const char* text : {".inf", "-.inf", ".nan"}) {
+    const FileError e = ErrorOf([&] { r.Finite(YAML::Load(text), "x"); });
+    EXPECT_EQ(e.where(), "x") << text;
+    EXPECT_NE(std::string(e.what()).find("expected a finite number"), std::string::npos) << text;
+  }
+  EXPECT_EQ(ErrorOf([&] { r.Finite(YAML::Load("abc"), "x"); }).where(), "x");
+}
+
 TEST(YamlReader, ANumberInAListIsNamedByItsIndex) {
   const YamlReader r("cfg.yml");
   std::array<double, 3> v{};

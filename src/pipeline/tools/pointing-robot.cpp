@@ -218,9 +218,10 @@ int Run(int argc, char** argv) {
     std::cout << pipeline::ToYaml(options) << track::ToYaml(tracker_options_over({}));
     return 0;
   }
-  if (vm["frames"].as<std::int64_t>() < 0)
+  const std::int64_t max_frames = vm["frames"].as<std::int64_t>();
+  if (max_frames < 0)
     throw std::invalid_argument("--frames must be >= 0 (0: all frames), not " +
-                                std::to_string(vm["frames"].as<std::int64_t>()));
+                                std::to_string(max_frames));
   // --tracks is written on exit: a path that cannot take it fails now, not after the run.
   if (vm.count("tracks")) CheckWritable(vm["tracks"].as<std::string>());
 
@@ -305,7 +306,6 @@ int Run(int argc, char** argv) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  const std::int64_t max_frames = vm["frames"].as<std::int64_t>();
   capture::StereoFrame frame;
   cv::Mat left, right, canvas;
   // Processing times of the last kFrameTimes frames (a ring, allocated once): the summary's
