@@ -2,12 +2,61 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <span>
 #include <stdexcept>
 
 #include "common/check.h"
+#include "common/yaml_fields.h"
 #include "common/yaml_reader.h"
 
 namespace pointing::pipeline {
+
+namespace {
+
+// The configurable members of each options struct (common/yaml_fields.h): the loader and
+// ToYaml walk the same tables.
+std::span<const YamlField<RecognizerOptions>> FieldsOf(const RecognizerOptions&) {
+  using S = RecognizerOptions;
+  static const YamlField<S> fields[] = {POINTING_YAML_FIELD(S, estimator),
+                                        POINTING_YAML_FIELD(S, fallback_estimator)};
+  return fields;
+}
+
+std::span<const YamlField<direction::EstimatorOptions>> FieldsOf(
+    const direction::EstimatorOptions&) {
+  using S = direction::EstimatorOptions;
+  static const YamlField<S> fields[] = {
+      POINTING_YAML_FIELD(S, arm_length_m), POINTING_YAML_FIELD(S, estimate_shoulder),
+      POINTING_YAML_FIELD(S, shoulder_offset_m), POINTING_YAML_FIELD(S, min_ray_length_m)};
+  return fields;
+}
+
+std::span<const YamlField<direction::TaskOptions>> FieldsOf(const direction::TaskOptions&) {
+  using S = direction::TaskOptions;
+  static const YamlField<S> fields[] = {POINTING_YAML_FIELD(S, angular_tolerance_deg),
+                                        POINTING_YAML_FIELD(S, max_object_distance_m),
+                                        POINTING_YAML_FIELD(S, max_floor_distance_m)};
+  return fields;
+}
+
+std::span<const YamlField<EventGeneratorOptions>> FieldsOf(const EventGeneratorOptions&) {
+  using S = EventGeneratorOptions;
+  static const YamlField<S> fields[] = {
+      POINTING_YAML_FIELD(S, stable_s), POINTING_YAML_FIELD(S, stable_frames),
+      POINTING_YAML_FIELD(S, cursor_in_move_to), POINTING_YAML_FIELD(S, decide_after_cursor)};
+  return fields;
+}
+
+// Calls visit(name, section) for every nested struct of `o` (RecognizerOptions, const or not),
+// in the order of its members.
+template <class Options, class Visit>
+void ForEachSection(Options& o, Visit&& visit) {
+  visit("estimators", o.estimators);
+  visit("task", o.task);
+  visit("events", o.events);
+}
+
+}  // namespace
 
 RecognizerOptions LoadRecognizerOptions(const std::filesystem::path& path,
                                         const RecognizerOptions& base,
@@ -20,50 +69,14 @@ RecognizerOptions LoadRecognizerOptions(const YamlFile& config, const Recognizer
   RecognizerOptions o = base;
   if (config.root.IsNull()) return o;  // an empty file keeps the defaults
   const YamlReader r(config.file);
-  using N = const YAML::Node&;
-  using K = const std::string&;
-  r.Map(config.root, "",
-        {{"estimator", [&](N n, K k) { o.estimator = r.Scalar<std::string>(n, k, "a name"); }},
-         {"fallback_estimator",
-          [&](N n, K k) {
-            o.fallback_estimator = n.IsNull() ? "" : r.Scalar<std::string>(n, k, "a name");
-          }},
-         {"estimators",
-          [&](N n, K k) {
-            auto& e = o.estimators;
-            r.Map(n, k,
-                  {{"arm_length_m", [&](N v, K kk) { r.Read(v, kk, &e.arm_length_m); }},
-                   {"estimate_shoulder", [&](N v, K kk) { r.Read(v, kk, &e.estimate_shoulder); }},
-                   {"shoulder_offset_m",
-                    [&](N v, K kk) {
-                      r.Read(v, kk, {e.shoulder_offset_m.data(), 3});
-                    }},
-                   {"min_ray_length_m", [&](N v, K kk) { r.Read(v, kk, &e.min_ray_length_m); }}});
-          }},
-         {"task",
-          [&](N n, K k) {
-            auto& t = o.task;
-            r.Map(n, k,
-                  {{"angular_tolerance_deg",
-                    [&](N v, K kk) { r.Read(v, kk, &t.angular_tolerance_deg); }},
-                   {"max_object_distance_m",
-                    [&](N v, K kk) { r.Read(v, kk, &t.max_object_distance_m); }},
-                   {"max_floor_distance_m",
-                    [&](N v, K kk) { r.Read(v, kk, &t.max_floor_distance_m); }}});
-          }},
-         {"events",
-          [&](N n, K k) {
-            auto& e = o.events;
-            r.Map(n, k,
-                  {{"stable_s", [&](N v, K kk) { r.Read(v, kk, &e.stable_s); }},
-                   {"stable_frames", [&](N v, K kk) { r.Read(v, kk, &e.stable_frames); }},
-                   {"cursor_in_move_to", [&](N v, K kk) { r.Read(v, kk, &e.cursor_in_move_to); }},
-                   {"decide_after_cursor",
-                    [&](N v, K kk) { r.Read(v, kk, &e.decide_after_cursor); }}});
-          }},
-         // The tracker's section of a shared file: track::LoadBodyTrackerOptions reads it.
-         {"tracker", [](N, K) {}}},
-        read.allow_other_sections);
+  YamlReader::Handlers handlers;
+  AddFieldHandlers(r, o, FieldsOf(o), &handlers);
+  ForEachSection(o, [&](const char* name, auto& section) {
+    AddSectionHandler(r, name, section, FieldsOf(section), &handlers);
+  });
+  // The tracker's section of a shared file: track::LoadBodyTrackerOptions reads it.
+  handlers["tracker"] = [](const YAML::Node&, const std::string&) {};
+  r.Map(config.root, "", handlers, read.allow_other_sections);
   std::string why;
   if (!o.IsValid(&why)) throw FileError(config.file, "", why);
   return o;
@@ -73,27 +86,10 @@ std::string ToYaml(const RecognizerOptions& o) {
   YAML::Emitter out;
   out.SetDoublePrecision(15);  // 0.17, not 0.17000000000000001
   out << YAML::BeginMap;
-  out << YAML::Key << "estimator" << YAML::Value << o.estimator;
-  out << YAML::Key << "fallback_estimator" << YAML::Value << o.fallback_estimator;
-  out << YAML::Key << "estimators" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "arm_length_m" << YAML::Value << o.estimators.arm_length_m;
-  out << YAML::Key << "estimate_shoulder" << YAML::Value << o.estimators.estimate_shoulder;
-  out << YAML::Key << "shoulder_offset_m" << YAML::Value << YAML::Flow << YAML::BeginSeq
-      << o.estimators.shoulder_offset_m.x() << o.estimators.shoulder_offset_m.y()
-      << o.estimators.shoulder_offset_m.z() << YAML::EndSeq;
-  out << YAML::Key << "min_ray_length_m" << YAML::Value << o.estimators.min_ray_length_m;
-  out << YAML::EndMap;
-  out << YAML::Key << "task" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "angular_tolerance_deg" << YAML::Value << o.task.angular_tolerance_deg;
-  out << YAML::Key << "max_object_distance_m" << YAML::Value << o.task.max_object_distance_m;
-  out << YAML::Key << "max_floor_distance_m" << YAML::Value << o.task.max_floor_distance_m;
-  out << YAML::EndMap;
-  out << YAML::Key << "events" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "stable_s" << YAML::Value << o.events.stable_s;
-  out << YAML::Key << "stable_frames" << YAML::Value << o.events.stable_frames;
-  out << YAML::Key << "cursor_in_move_to" << YAML::Value << o.events.cursor_in_move_to;
-  out << YAML::Key << "decide_after_cursor" << YAML::Value << o.events.decide_after_cursor;
-  out << YAML::EndMap;
+  WriteFields(out, o, FieldsOf(o));
+  ForEachSection(o, [&](const char* name, const auto& section) {
+    WriteSection(out, name, section, FieldsOf(section));
+  });
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -2,29 +2,21 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cstdint>
 #include <span>
-#include <variant>
-#include <vector>
 
+#include "common/yaml_fields.h"
 #include "common/yaml_reader.h"
 
 namespace pointing::track {
 
 namespace {
 
-// One configurable member of struct S: its key (the member's name) and the member. The reader
-// and the writer walk the same table.
+// The configurable members of each options struct (common/yaml_fields.h): the reader and the
+// writer walk the same table.
 template <class S>
-struct Field {
-  const char* name;
-  std::variant<bool S::*, int S::*, double S::*, std::uint64_t S::*, std::string S::*,
-               std::vector<std::string> S::*, Eigen::Vector3d S::*>
-      member;
-};
+using Field = YamlField<S>;
 
-#define POINTING_FIELD(S, m) \
-  Field<S> { #m, &S::m }
+#define POINTING_FIELD(S, m) POINTING_YAML_FIELD(S, m)
 
 std::span<const Field<BodyTrackerOptions>> FieldsOf(const BodyTrackerOptions&) {
   using S = BodyTrackerOptions;
@@ -250,48 +242,6 @@ void ForEachSection(Options& o, Visit&& visit) {
   visit("redetection", o.redetection);
 }
 
-// An option's value from its node: YamlReader's overloads, plus fixed-size Eigen vectors.
-template <class T>
-void ReadValue(const YamlReader& r, const YAML::Node& n, const std::string& key, T* v) {
-  r.Read(n, key, v);
-}
-void ReadValue(const YamlReader& r, const YAML::Node& n, const std::string& key,
-               Eigen::Vector3d* v) {
-  r.Read(n, key, std::span<double>(v->data(), 3));
-}
-
-// Adds a handler per field of `s` to `handlers`.
-template <class S>
-void AddFields(const YamlReader& r, S& s, YamlReader::Handlers* handlers) {
-  for (const Field<S>& f : FieldsOf(s)) {
-    (*handlers)[f.name] = [&r, &s, member = f.member](const YAML::Node& n, const std::string& key) {
-      std::visit([&](auto m) { ReadValue(r, n, key, &(s.*m)); }, member);
-    };
-  }
-}
-
-void Write(YAML::Emitter& out, bool v) { out << v; }
-void Write(YAML::Emitter& out, int v) { out << v; }
-void Write(YAML::Emitter& out, double v) { out << v; }
-void Write(YAML::Emitter& out, std::uint64_t v) { out << v; }
-void Write(YAML::Emitter& out, const std::string& v) { out << v; }
-void Write(YAML::Emitter& out, const std::vector<std::string>& v) {
-  out << YAML::Flow << YAML::BeginSeq;
-  for (const auto& s : v) out << s;
-  out << YAML::EndSeq;
-}
-void Write(YAML::Emitter& out, const Eigen::Vector3d& v) {
-  out << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
-}
-
-template <class S>
-void WriteFields(YAML::Emitter& out, const S& s) {
-  for (const Field<S>& f : FieldsOf(s)) {
-    out << YAML::Key << f.name << YAML::Value;
-    std::visit([&](auto m) { Write(out, s.*m); }, f.member);
-  }
-}
-
 }  // namespace
 
 BodyTrackerOptions LoadBodyTrackerOptions(const std::filesystem::path& path,
@@ -313,13 +263,9 @@ BodyTrackerOptions LoadBodyTrackerOptions(const YamlFile& config, const BodyTrac
   if (!tracker || tracker.IsNull()) return o;
 
   YamlReader::Handlers handlers;
-  AddFields(r, o, &handlers);
+  AddFieldHandlers(r, o, FieldsOf(o), &handlers);
   ForEachSection(o, [&](const char* name, auto& section) {
-    handlers[name] = [&r, &section](const YAML::Node& n, const std::string& key) {
-      YamlReader::Handlers fields;
-      AddFields(r, section, &fields);
-      r.Map(n, key, fields);
-    };
+    AddSectionHandler(r, name, section, FieldsOf(section), &handlers);
   });
   r.Map(tracker, "tracker", handlers);
 
@@ -337,11 +283,9 @@ std::string ToYaml(const BodyTrackerOptions& o) {
   YAML::Emitter out;
   out.SetDoublePrecision(15);  // 0.17, not 0.17000000000000001
   out << YAML::BeginMap << YAML::Key << "tracker" << YAML::Value << YAML::BeginMap;
-  WriteFields(out, o);
+  WriteFields(out, o, FieldsOf(o));
   ForEachSection(o, [&](const char* name, const auto& section) {
-    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
-    WriteFields(out, section);
-    out << YAML::EndMap;
+    WriteSection(out, name, section, FieldsOf(section));
   });
   out << YAML::EndMap << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

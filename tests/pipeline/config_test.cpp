@@ -90,6 +90,8 @@ TEST_F(ConfigFile, BadKeysAndValuesNameTheKey) {
                  "estimators.shoulder_offset_m");
   ExpectKeyError(Write("trackers: {seed: 2}\n"), "trackers");  // `tracker` is known, this not
   ExpectKeyError(Write("estimator: finger\n"), "");            // IsValid: unknown estimator
+  ExpectKeyError(Write("estimator:\n"), "");                   // reads as "", then the same
+  ExpectKeyError(Write("estimator: [hmm]\n"), "estimator");
   ExpectKeyError(Write("events: {stable_frames: 0}\n"), "");
   ExpectKeyError(Write("task: [1, 2\n"), "line 2, column 1");
   ExpectKeyError("/nonexistent/config.yml", "");
