@@ -3,12 +3,11 @@
 #include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <opencv2/core/persistence.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 
 namespace pointing::capture {
@@ -20,12 +19,7 @@ namespace {
 // are still written by OpenCV (SaveCalibration); its "%YAML:1.0" header line is not YAML 1.2 and
 // is skipped, its !!opencv-matrix maps are read as plain maps.
 YAML::Node OpenForRead(const std::filesystem::path& yml) {
-  if (!std::filesystem::exists(yml)) throw FileError(yml.string(), "", "file not found");
-  // A folder opens as a stream and fails on the first read with std::ios_base::failure.
-  if (std::filesystem::is_directory(yml))
-    throw FileError(yml.string(), "", "cannot read the file: it is a folder");
-  std::ifstream in(yml, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = ReadTextFile(yml);
   if (text.find('\0') != std::string::npos) {
     throw FileError(yml.string(), "", "binary data (a NUL byte) in a YAML file");
   }

@@ -65,10 +65,18 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
 }
 
 std::string ReadTextFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(path.string(), "", "file not found");
+  // A folder opens as a stream and fails only on the first read.
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(path.string(), "", "cannot read the file: it is a folder");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path.string(), "", "cannot open for reading");
+  if (!in)
+    throw FileError(path.string(), "",
+                    std::string("cannot read the file: ") + std::strerror(errno));
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw FileError(path.string(), "", "cannot read the file: read error");
   return ss.str();
 }
 

@@ -24,7 +24,9 @@ void WriteFileAtomically(const std::filesystem::path& path,
 /// @throws FileError if the folder is missing or not writable, or `path` is a folder.
 void CheckWritable(const std::filesystem::path& path);
 
-/// Reads a whole text file. @throws FileError if it cannot be opened.
+/// Reads a whole file, the one reader of the text formats (YAML, CSV), so all of them refuse a bad
+/// path alike. @throws FileError "file not found", "cannot read the file: it is a folder" or
+/// "cannot read the file: <reason>" (e.g. no permission).
 std::string ReadTextFile(const std::filesystem::path& path);
 
 }  // namespace pointing

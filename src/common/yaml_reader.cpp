@@ -1,25 +1,17 @@
 #include "common/yaml_reader.h"
 
 #include <cmath>
-#include <ios>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 
 namespace pointing {
 
 YamlFile LoadYamlFile(const std::filesystem::path& path) {
   YamlFile f{path.string(), {}};
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw FileError(f.file, "", "file not found");
-  // A folder opens as a stream and fails on the first read with std::ios_base::failure.
-  if (std::filesystem::is_directory(path, ec))
-    throw FileError(f.file, "", "cannot read the file: it is a folder");
+  const std::string text = ReadTextFile(path);
   try {
-    f.root = YAML::LoadFile(f.file);
-  } catch (const YAML::BadFile&) {
-    throw FileError(f.file, "", "cannot read the file");
-  } catch (const std::ios_base::failure& e) {
-    throw FileError(f.file, "", std::string("cannot read the file: ") + e.what());
+    f.root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw FileError(
         f.file,

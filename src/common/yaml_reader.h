@@ -26,8 +26,9 @@ struct YamlFile {
   YAML::Node root;   ///< null for an empty file
 };
 
-/// Parses `path`. Throws FileError: "file not found", "cannot read the file" (e.g. a folder, no
-/// permission) or "line L, column C: malformed YAML: ..." (a syntax error).
+/// Parses `path`. Throws FileError: ReadTextFile's "file not found" / "cannot read the file: ..."
+/// (a folder, no permission; common/atomic_file.h) or "line L, column C: malformed YAML: ..." (a
+/// syntax error).
 YamlFile LoadYamlFile(const std::filesystem::path& path);
 
 /// Typed reads from the nodes of one file. Keys are dotted paths ("task.angular_tolerance_deg",

@@ -2,9 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 
 namespace pointing::dataset::internal {
@@ -106,8 +106,7 @@ double CsvTable::Double(std::size_t row, int column) const {
 CsvTable ReadCsv(const std::filesystem::path& path) {
   CsvTable table;
   table.file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(table.file, "", "cannot open for reading");
+  std::istringstream in(ReadTextFile(path));
   std::string line;
   int line_number = 0;
   bool have_header = false;

@@ -197,7 +197,10 @@ TEST(Tracks, MalformedFilesNameLineAndColumn) {
   ExpectFileError([&] { ReadTracks(d / "tracks.csv"); }, {"line 5", "finite"});
   Write(d / "tracks.csv", "");
   ExpectFileError([&] { ReadTracks(d / "tracks.csv"); }, {"empty"});
-  ExpectFileError([&] { ReadTracks(d / "missing.csv"); }, {"missing.csv", "cannot open"});
+  ExpectFileError([&] { ReadTracks(d / "missing.csv"); }, {"missing.csv", "file not found"});
+  // A folder opens as a stream and read as an empty file before the shared ReadTextFile.
+  fs::create_directories(d / "folder.csv");
+  ExpectFileError([&] { ReadTracks(d / "folder.csv"); }, {"folder.csv", "it is a folder"});
 }
 
 TEST(Labels, ReadsEveryPhaseTaskHandAndScale) {
