@@ -69,13 +69,29 @@ void YamlReader::Read(const YAML::Node& node, const std::string& key,
     value->push_back(Scalar<std::string>(node[i], key + "[" + std::to_string(i) + "]", "a string"));
 }
 
+namespace {
+void CheckListOf(const YamlReader& r, const YAML::Node& node, const std::string& key,
+                 std::size_t n) {
+  if (!node.IsDefined() || !node.IsSequence() || node.size() != n)
+    r.Fail(key, "expected a list of " + std::to_string(n) + " numbers, got " +
+                    YamlReader::Describe(node));
+}
+std::string Element(const std::string& key, std::size_t i) {
+  return key + "[" + std::to_string(i) + "]";
+}
+}  // namespace
+
 void YamlReader::Read(const YAML::Node& node, const std::string& key,
                       std::span<double> values) const {
-  if (!node.IsDefined() || !node.IsSequence() || node.size() != values.size())
-    Fail(key,
-         "expected a list of " + std::to_string(values.size()) + " numbers, got " + Describe(node));
+  CheckListOf(*this, node, key, values.size());
   for (std::size_t i = 0; i < values.size(); ++i)
-    values[i] = Scalar<double>(node[i], key + "[" + std::to_string(i) + "]", "a number");
+    values[i] = Scalar<double>(node[i], Element(key, i), "a number");
+}
+
+void YamlReader::Finite(const YAML::Node& node, const std::string& key,
+                        std::span<double> values) const {
+  CheckListOf(*this, node, key, values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = Finite(node[i], Element(key, i));
 }
 
 void YamlReader::Map(const YAML::Node& node, const std::string& prefix, const Handlers& handlers,

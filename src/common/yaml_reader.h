@@ -76,6 +76,8 @@ class YamlReader {
   double Finite(const YAML::Node& node, const std::string& key) const;
   /// A list of exactly values.size() numbers (a fixed-size vector: a point, a normal).
   void Read(const YAML::Node& node, const std::string& key, std::span<double> values) const;
+  /// The same, each number finite ("key[i]: expected a finite number" otherwise).
+  void Finite(const YAML::Node& node, const std::string& key, std::span<double> values) const;
 
   /// Walks mapping `node` (named `prefix`, "" for the root): each key goes to its handler; a key
   /// without one fails with "unknown key (known: ...)" unless `allow_unknown`. Keys must be plain

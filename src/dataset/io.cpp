@@ -115,11 +115,7 @@ double YamlDouble(const std::string& file, const YAML::Node& node, const std::st
 
 Eigen::Vector3d YamlVec3(const std::string& file, const YAML::Node& node, const std::string& key) {
   Eigen::Vector3d v;
-  YamlReader(file).Read(node, key, std::span<double>(v.data(), 3));
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(v[i]))
-      YamlFail(file, key + "[" + std::to_string(i) + "]", "expected a finite number");
-  }
+  YamlReader(file).Finite(node, key, std::span<double>(v.data(), 3));
   return v;
 }
 

@@ -116,6 +116,21 @@ TEST(YamlReader, FiniteRefusesInfinityAndNan) {
   EXPECT_EQ(ErrorOf([&] { r.Finite(YAML::Load("abc"), "x"); }).where(), "x");
 }
 
+TEST(YamlReader, AFiniteListNamesTheElementThatIsNot) {
+  const YamlReader r("cfg.yml");
+  std::array<double, 3> v{};
+  r.Finite(YAML::Load("[1, 2.5, -3]"), "p", v);
+  EXPECT_EQ(v, (std::array<double, 3>{1, 2.5, -3}));
+  const FileError inf = ErrorOf([&] { r.Finite(YAML::Load("[1, .inf, 3]"), "p", v); });
+  EXPECT_EQ(inf.where(), "p[1]");
+  EXPECT_NE(std::string(inf.what()).find("expected a finite number"), std::string::npos);
+  EXPECT_EQ(ErrorOf([&] { r.Finite(YAML::Load("[1, 2, .nan]"), "p", v); }).where(), "p[2]");
+  const FileError shorter = ErrorOf([&] { r.Finite(YAML::Load("[1, 2]"), "p", v); });
+  EXPECT_EQ(shorter.where(), "p");
+  EXPECT_NE(std::string(shorter.what()).find("expected a list of 3 numbers, got a list"),
+            std::string::npos);
+}
+
 TEST(YamlReader, ANumberInAListIsNamedByItsIndex) {
   const YamlReader r("cfg.yml");
   std::array<double, 3> v{};
