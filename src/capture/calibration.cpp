@@ -9,6 +9,7 @@
 
 #include "common/atomic_file.h"
 #include "common/check.h"
+#include "common/yaml_reader.h"
 
 namespace pointing::capture {
 
@@ -42,68 +43,60 @@ YAML::Node OpenForRead(const std::filesystem::path& yml) {
   return root;
 }
 
-YAML::Node Key(const YAML::Node& root, const std::string& file, const std::string& key) {
+YAML::Node Key(const YamlReader& r, const YAML::Node& root, const std::string& key) {
   const YAML::Node node = root[key];
-  if (!node || node.IsNull()) throw FileError(file, key, "missing");
+  if (!node || node.IsNull()) r.Fail(key, "missing");
   return node;
 }
 
-int AsInt(const YAML::Node& node, const std::string& file, const std::string& key,
-          const std::string& expected) {
-  try {
-    if (!node.IsScalar()) throw FileError(file, key, expected);
-    return node.as<int>();
-  } catch (const YAML::Exception&) {
-    throw FileError(file, key, expected);
-  }
-}
-
-cv::Mat ReadMat(const YAML::Node& root, const std::string& file, const std::string& key) {
-  const YAML::Node node = Key(root, file, key);
-  if (!node.IsMap()) throw FileError(file, key, "expected an opencv-matrix");
-  const std::string shape = "expected an opencv-matrix with 1..16 rows and cols";
-  const YAML::Node rows_node = node["rows"], cols_node = node["cols"], data = node["data"];
-  if (!rows_node || !cols_node) throw FileError(file, key, shape);
-  const int rows = AsInt(rows_node, file, key, shape);
-  const int cols = AsInt(cols_node, file, key, shape);
-  if (rows < 1 || rows > 16 || cols < 1 || cols > 16) throw FileError(file, key, shape);
-  if (!data || !data.IsSequence() || data.size() != static_cast<std::size_t>(rows * cols)) {
-    throw FileError(file, key, "data does not hold rows x cols numbers");
+// An opencv-matrix map (rows, cols, dt, data) through YamlReader, so every bad node names its key
+// ("K1.rows", "D1.data[0]") like the other YAML files.
+cv::Mat ReadMat(const YamlReader& r, const YAML::Node& root, const std::string& key) {
+  const YAML::Node node = Key(r, root, key);
+  if (!node.IsMap()) r.Fail(key, "expected an opencv-matrix, got " + YamlReader::Describe(node));
+  int rows = 0, cols = 0;
+  r.Read(node["rows"], key + ".rows", &rows);
+  r.Read(node["cols"], key + ".cols", &cols);
+  // Checked before the allocation: rows: 3000000 made OpenCV try to allocate 48 GB (fuzzing).
+  if (rows < 1 || rows > 16 || cols < 1 || cols > 16)
+    r.Fail(key, "expected an opencv-matrix with 1..16 rows and cols");
+  const YAML::Node data = node["data"];
+  const std::size_t n = static_cast<std::size_t>(rows * cols);
+  if (!data.IsDefined() || !data.IsSequence() || data.size() != n) {
+    r.Fail(key + ".data",
+           "expected rows x cols = " + std::to_string(n) + " numbers, got " +
+               (data.IsDefined() && data.IsSequence() ? std::to_string(data.size()) + " numbers"
+                                                      : YamlReader::Describe(data)));
   }
   cv::Mat m(rows, cols, CV_64F);
-  for (int k = 0; k < rows * cols; ++k) {
-    try {
-      m.at<double>(k / cols, k % cols) = data[k].as<double>();
-    } catch (const YAML::Exception&) {
-      throw FileError(file, key, "expected an opencv-matrix of numbers");
-    }
-  }
-  if (!cv::checkRange(m)) throw FileError(file, key, "holds non-finite values");
+  for (std::size_t k = 0; k < n; ++k)
+    m.at<double>(static_cast<int>(k) / cols, static_cast<int>(k) % cols) =
+        r.Finite(data[k], key + ".data[" + std::to_string(k) + "]");
   return m;
 }
 
-cv::Matx33d ReadMatx33(const YAML::Node& fs, const std::string& file, const std::string& key) {
-  const cv::Mat m = ReadMat(fs, file, key);
+cv::Matx33d ReadMatx33(const YamlReader& r, const YAML::Node& fs, const std::string& key) {
+  const cv::Mat m = ReadMat(r, fs, key);
   if (m.rows != 3 || m.cols != 3) {
-    throw FileError(
-        file, key,
-        "expected a 3x3 matrix, got " + std::to_string(m.rows) + "x" + std::to_string(m.cols));
+    r.Fail(key,
+           "expected a 3x3 matrix, got " + std::to_string(m.rows) + "x" + std::to_string(m.cols));
   }
   return cv::Matx33d(m);
 }
 
-cv::Mat ReadDistortion(const YAML::Node& fs, const std::string& file, const std::string& key) {
-  cv::Mat m = ReadMat(fs, file, key);
+cv::Mat ReadDistortion(const YamlReader& r, const YAML::Node& fs, const std::string& key) {
+  cv::Mat m = ReadMat(r, fs, key);
   const int n = static_cast<int>(m.total());
   if ((m.rows != 1 && m.cols != 1) || !(n == 4 || n == 5 || n == 8 || n == 12 || n == 14)) {
-    throw FileError(file, key, "expected 4, 5, 8, 12 or 14 distortion coefficients");
+    r.Fail(key, "expected 4, 5, 8, 12 or 14 distortion coefficients");
   }
   return m.reshape(1, 1).clone();
 }
 
-int ReadPositiveInt(const YAML::Node& fs, const std::string& file, const std::string& key) {
-  const int v = AsInt(Key(fs, file, key), file, key, "expected an integer");
-  if (v <= 0 || v > 100000) throw FileError(file, key, "expected a positive image size");
+int ReadPositiveInt(const YamlReader& r, const YAML::Node& fs, const std::string& key) {
+  int v = 0;
+  r.Read(Key(r, fs, key), key, &v);
+  if (v <= 0 || v > 100000) r.Fail(key, "expected a positive image size");
   return v;
 }
 
@@ -121,27 +114,28 @@ namespace {
 StereoCalibration LoadCalibrationUnchecked(const std::filesystem::path& yml) {
   const std::string file = yml.string();
   const YAML::Node fs = OpenForRead(yml);
+  const YamlReader r(file);
   StereoCalibration c;
-  c.image_width = ReadPositiveInt(fs, file, "image_width");
-  c.image_height = ReadPositiveInt(fs, file, "image_height");
-  c.K1 = ReadMatx33(fs, file, "K1");
+  c.image_width = ReadPositiveInt(r, fs, "image_width");
+  c.image_height = ReadPositiveInt(r, fs, "image_height");
+  c.K1 = ReadMatx33(r, fs, "K1");
   CheckIntrinsics(c.K1, file, "K1");
-  c.D1 = ReadDistortion(fs, file, "D1");
-  c.K2 = ReadMatx33(fs, file, "K2");
+  c.D1 = ReadDistortion(r, fs, "D1");
+  c.K2 = ReadMatx33(r, fs, "K2");
   CheckIntrinsics(c.K2, file, "K2");
-  c.D2 = ReadDistortion(fs, file, "D2");
-  c.R = ReadMatx33(fs, file, "R");
+  c.D2 = ReadDistortion(r, fs, "D2");
+  c.R = ReadMatx33(r, fs, "R");
   const cv::Matx33d RtR = c.R.t() * c.R;
   if (cv::norm(RtR - cv::Matx33d::eye()) > 1e-4 || cv::determinant(c.R) < 0) {
     throw FileError(file, "R", "expected a rotation matrix (orthonormal, det +1)");
   }
-  const cv::Mat T = ReadMat(fs, file, "T");
+  const cv::Mat T = ReadMat(r, fs, "T");
   if (T.total() != 3) throw FileError(file, "T", "expected a 3-vector (3x1)");
   c.T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
   if (!(cv::norm(c.T) > 0)) throw FileError(file, "T", "expected a non-zero baseline");
   const YAML::Node rect = fs["rectified"];
   if (!rect || rect.IsNull()) throw FileError(file, "rectified", "missing (expected 0 or 1)");
-  const int rect_value = AsInt(rect, file, "rectified", "expected 0 or 1");
+  const int rect_value = r.Scalar<int>(rect, "rectified", "0 or 1");
   if (rect_value != 0 && rect_value != 1) throw FileError(file, "rectified", "expected 0 or 1");
   c.rectified = rect_value == 1;
   if (c.rectified && (cv::countNonZero(c.D1) || cv::countNonZero(c.D2) ||

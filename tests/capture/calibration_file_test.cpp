@@ -124,7 +124,11 @@ TEST(CalibrationFile, NonFiniteValuesAreNamed) {
   WriteWithKey(
       f, "D1",
       "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ .nan, 0., 0., 0., 0. ]");
-  ExpectKeyError([&] { LoadCalibration(f); }, "nan.yml", "D1");
+  ExpectKeyError([&] { LoadCalibration(f); }, "nan.yml", "D1.data[0]");
+  WriteWithKey(
+      f, "D1",
+      "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., x, 0., 0., 0. ]");
+  ExpectKeyError([&] { LoadCalibration(f); }, "nan.yml", "D1.data[1]");
 }
 
 TEST(CalibrationFile, RectifiedRequiresNoDistortion) {
@@ -172,9 +176,12 @@ TEST(CalibrationFile, AbsurdMatrixSizeIsRejectedBeforeAllocation) {
   const fs::path f = TempFile("huge.yml");
   WriteWithKey(f, "K1",
                "K1: !!opencv-matrix\n   rows: 3000000000\n   cols: 3\n   dt: d\n   data: [ 1. ]");
-  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1");
+  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1.rows");  // beyond an int
+  WriteWithKey(f, "K1",
+               "K1: !!opencv-matrix\n   rows: 3000\n   cols: 3\n   dt: d\n   data: [ 1. ]");
+  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1");  // beyond 16
   WriteWithKey(f, "K1", "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1. ]");
-  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1");
+  ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1.data");
 }
 
 // Found by fuzzing: a NUL byte made OpenCV's YAML parser loop forever.
