@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "common/cli.h"
 #include "dataset/io.h"
@@ -135,6 +136,11 @@ int Run(int argc, char** argv) {
   options.spotting.Validate();
   options.subjects = SplitList(subjects);
   options.exclude_subjects = SplitList(exclude);
+
+  // The models are written after training: a folder that cannot take them fails now.
+  pointing::CreateOutputFolder(out_dir, "models");
+  pointing::CheckWritable(std::filesystem::path(out_dir) / pointing::hmm::kHemisphereFile);
+  pointing::CheckWritable(std::filesystem::path(out_dir) / pointing::hmm::kSpottingFile);
 
   const pointing::dataset::Dataset data = pointing::dataset::ReadDataset(data_dir);
   if (data.takes.empty()) throw pointing::FileError(data_dir, "", "dataset has no takes");

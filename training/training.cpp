@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "hmm/body.h"
 #include "hmm/model_io.h"
@@ -347,7 +348,7 @@ Models Train(const dataset::Dataset& data, const TrainOptions& options, Training
 
 void SaveModels(const std::filesystem::path& models_dir, const Models& models) {
   POINTING_CHECK(models.hemisphere && models.spotting, "both stages are needed to save models");
-  std::filesystem::create_directories(models_dir);
+  CreateOutputFolder(models_dir, "models");
   hmm::SaveHemisphereModel(models_dir / hmm::kHemisphereFile, *models.hemisphere);
   hmm::SaveSpottingModel(models_dir / hmm::kSpottingFile, *models.spotting);
 }

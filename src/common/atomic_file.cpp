@@ -64,6 +64,13 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
   WriteFileAtomically(path, [&](std::ostream& out) { out << content; });
 }
 
+void CreateOutputFolder(const std::filesystem::path& dir, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw FileError(dir.string(), "", "cannot create the " + what + " folder: " + ec.message());
+}
+
 std::string ReadTextFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path.string(), "", "file not found");

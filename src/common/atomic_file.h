@@ -24,6 +24,10 @@ void WriteFileAtomically(const std::filesystem::path& path,
 /// @throws FileError if the folder is missing or not writable, or `path` is a folder.
 void CheckWritable(const std::filesystem::path& path);
 
+/// Creates output folder `dir` and its parents (nothing to do if it exists).
+/// @throws FileError "cannot create the <what> folder: <reason>" (e.g. a file in the way).
+void CreateOutputFolder(const std::filesystem::path& dir, const std::string& what);
+
 /// Reads a whole file, the one reader of the text formats (YAML, CSV), so all of them refuse a bad
 /// path alike. @throws FileError "file not found", "cannot read the file: it is a folder" or
 /// "cannot read the file: <reason>" (e.g. no permission).

@@ -149,5 +149,20 @@ TEST_F(EvalCli, BadOptionsExitWithTwo) {
   EXPECT_NE(missing.stderr_text.find("nowhere"), std::string::npos) << missing.stderr_text;
 }
 
+// The report is written after the run: a --report that cannot take it fails first, before the
+// dataset and the models are read (until 2026-12-21 only after the whole evaluation).
+TEST_F(EvalCli, UnusableReportFailsBeforeTheRun) {
+  std::ofstream(work_ / "a_file") << "x";
+  const fs::path report = work_ / "a_file" / "report";
+  const CliRun run = RunEval("--data " + (work_ / "no_dataset").string() + " --report " +
+                                 report.string() + " --models " + (work_ / "nowhere").string(),
+                             work_);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.stderr_text.rfind(
+                "pointing-eval: " + report.string() + ": cannot create the report folder", 0),
+            0u)
+      << run.stderr_text;
+}
+
 }  // namespace
 }  // namespace pointing::eval

@@ -132,5 +132,23 @@ TEST_F(TrainCli, UnknownNamesAreOneLineAndExitTwo) {
             "--help)\n");
 }
 
+// The models are written after training: an --out that cannot take them fails first, before the
+// dataset is read (until 2026-12-21 it failed after the whole training, with a raw
+// std::filesystem message).
+TEST_F(TrainCli, UnusableOutFailsBeforeTraining) {
+  std::ofstream(work_ / "a_file") << "x";
+  const fs::path out = work_ / "a_file" / "models";
+  const std::string cmd = std::string(POINTING_TRAIN_BINARY) + " --data " +
+                          (work_ / "no_dataset").string() + " --out " + out.string() +
+                          " --no-progress 2> " + (work_ / "stderr.txt").string();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(
+      Stderr().rfind("pointing-train: " + out.string() + ": cannot create the models folder", 0),
+      0u)
+      << Stderr();
+}
+
 }  // namespace
 }  // namespace pointing::training

@@ -284,9 +284,7 @@ std::string ReportMarkdown(const EvalSummary& s, const EvalOptions& options,
 ReportSummary WriteReport(const std::filesystem::path& dir, const EvalSummary& summary,
                           const EvalOptions& options, const std::string& command_line,
                           const ReportOptions& report_options) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw FileError(dir.string(), "", "cannot create the report folder: " + ec.message());
+  CreateOutputFolder(dir, "report");
   WriteFileAtomically(dir / "report.json", ReportToJson(summary, options).dump(2) + "\n");
   WriteFoldsCsv(dir / "folds.csv", summary);
   WriteConfusionCsv(dir / "confusion.csv", summary.overall);

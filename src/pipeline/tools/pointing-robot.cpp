@@ -300,7 +300,7 @@ int Run(int argc, char** argv) {
   std::string overlay_path = vm.count("overlay") ? vm["overlay"].as<std::string>() : "";
   const bool overlay_video =
       !overlay_path.empty() && (overlay_path.ends_with(".mp4") || overlay_path.ends_with(".avi"));
-  if (!overlay_path.empty() && !overlay_video) fs::create_directories(overlay_path);
+  if (!overlay_path.empty() && !overlay_video) CreateOutputFolder(overlay_path, "overlay");
   cv::VideoWriter writer;
   Overlay overlay(camera, scene);
 

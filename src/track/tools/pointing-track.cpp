@@ -85,7 +85,7 @@ int Run(int argc, char** argv) {
   if (max_frames < 0)
     throw po::error("--frames must be >= 0 (0: all frames), not " + std::to_string(max_frames));
   // tracks.csv is written after the last frame: a folder that cannot take it fails now.
-  std::filesystem::create_directories(out_dir);
+  pointing::CreateOutputFolder(out_dir, "output");
   pointing::CheckWritable(std::filesystem::path(out_dir) / "tracks.csv");
 
   pointing::capture::SourceOptions source_options;

@@ -9,6 +9,7 @@
 #include <boost/program_options.hpp>
 #include <iostream>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "common/cli.h"
 #include "dataset/io.h"
@@ -120,6 +121,10 @@ int Run(int argc, char** argv) {
   }
   std::string command_line = "pointing-eval";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+
+  // The report is written after the run: a folder that cannot take it fails now.
+  pointing::CreateOutputFolder(report, "report");
+  pointing::CheckWritable(std::filesystem::path(report) / "report.json");
 
   const pointing::dataset::Dataset dataset = pointing::dataset::ReadDataset(data);
   spdlog::info("read {} takes of {} subjects from {}", dataset.takes.size(),
