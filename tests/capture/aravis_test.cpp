@@ -19,13 +19,13 @@
 #include "capture/stereo_source.h"
 #include "capture/take_writer.h"
 #include "dataset/io.h"
+#include "support/scratch_dir.h"
 #include "test_util.h"
 
 namespace pointing::capture {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::FreshDir;
 using testing::RunCommand;
 
 /// Runs arv-fake-gv-camera-0.8 on 127.0.0.1 for the lifetime of the object. Only one fake GigE
@@ -142,7 +142,8 @@ TEST(AravisSource, AcquiresThirtyStereoFramesFromTwoFakeCameras) {
   EXPECT_FALSE(SameImage(frames[0].right, frames[1].right));
 
   // Recorded as a take, recording: gives back exactly these frames.
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   TakeWriter writer(dir);
   for (const auto& f : frames) ASSERT_TRUE(writer.Write(f));
   writer.Finish(std::nullopt, {{"source", "aravis:Fake_1," + gv.id()}});
@@ -161,7 +162,8 @@ TEST(AravisSource, AcquiresThirtyStereoFramesFromTwoFakeCameras) {
 TEST(PointingRecord, RecordsTheFakeCamerasIntoATakeThatReplaysFrameExact) {
   FakeGvCamera gv;
   ASSERT_TRUE(gv.WaitDiscovered()) << gv.id();
-  const fs::path dir = FreshDir("record");
+  const pointing::testing::ScratchDir dir_scratch("record");
+  const fs::path dir = dir_scratch.path();
   const fs::path take = dir / "take";
   const auto r =
       RunCommand(std::string(POINTING_RECORD_EXE) + " --json --frames 30 --source aravis:Fake_1," +

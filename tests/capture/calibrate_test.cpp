@@ -11,6 +11,7 @@
 
 #include "capture/depth.h"
 #include "common/check.h"
+#include "support/scratch_dir.h"
 #include "test_util.h"
 
 namespace pointing::capture {
@@ -42,7 +43,8 @@ TEST(FindImagePairs, PairsByNameAndByImageList) {
 }
 
 TEST(FindImagePairs, AnImageWithoutPartnerNamesIt) {
-  const fs::path dir = testing::FreshDir("pairs");
+  const pointing::testing::ScratchDir dir_scratch("pairs");
+  const fs::path dir = dir_scratch.path();
   fs::copy_file(DataDir() / "stereo-chessboard/left01.jpg", dir / "left01.jpg");
   try {
     FindImagePairs(dir);
@@ -148,7 +150,8 @@ TEST(Rectification, RectifiedCalibrationIsTheIdentity) {
 }
 
 TEST(PointingCalibrate, JsonReportOnTheChessboardPairs) {
-  const fs::path dir = testing::FreshDir("cli");
+  const pointing::testing::ScratchDir dir_scratch("cli");
+  const fs::path dir = dir_scratch.path();
   const auto r = testing::RunCommand(std::string(POINTING_CALIBRATE_EXE) + " --pairs " +
                                          (DataDir() / "stereo-chessboard").string() +
                                          " --board 9x6 --square 0.025 --json --out " +

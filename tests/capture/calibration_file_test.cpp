@@ -8,17 +8,12 @@
 
 #include "capture/calibration.h"
 #include "common/check.h"
+#include "support/scratch_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace pointing::capture {
 namespace {
-
-fs::path TempFile(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "pointing_calibration_file_test";
-  fs::create_directories(d);
-  return d / name;
-}
 
 StereoCalibration Example() {
   StereoCalibration c;
@@ -76,7 +71,8 @@ void ExpectKeyError(F&& f, const std::string& file, const std::string& key) {
 }
 
 TEST(CalibrationFile, RoundTripsExactly) {
-  const fs::path f = TempFile("round.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "round.yml";
   const StereoCalibration a = Example();
   SaveCalibration(f, a);
   const StereoCalibration b = LoadCalibration(f);
@@ -92,7 +88,8 @@ TEST(CalibrationFile, RoundTripsExactly) {
 }
 
 TEST(CalibrationFile, IsReadableByPlainOpenCvFileStorage) {
-  const fs::path f = TempFile("plain.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "plain.yml";
   SaveCalibration(f, Example());
   cv::FileStorage fs(f.string(), cv::FileStorage::READ);
   ASSERT_TRUE(fs.isOpened());
@@ -104,7 +101,8 @@ TEST(CalibrationFile, IsReadableByPlainOpenCvFileStorage) {
 }
 
 TEST(CalibrationFile, MissingKeyIsNamed) {
-  const fs::path f = TempFile("missing.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "missing.yml";
   WriteWithKey(f, "T", "");
   ExpectKeyError([&] { LoadCalibration(f); }, "missing.yml", "T");
   WriteWithKey(f, "rectified", "");
@@ -112,7 +110,8 @@ TEST(CalibrationFile, MissingKeyIsNamed) {
 }
 
 TEST(CalibrationFile, WrongMatrixSizeIsNamed) {
-  const fs::path f = TempFile("size.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "size.yml";
   WriteWithKey(
       f, "K2",
       "K2: !!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n   data: [ 1., 0., 0., 1. ]");
@@ -120,7 +119,8 @@ TEST(CalibrationFile, WrongMatrixSizeIsNamed) {
 }
 
 TEST(CalibrationFile, NonFiniteValuesAreNamed) {
-  const fs::path f = TempFile("nan.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "nan.yml";
   WriteWithKey(
       f, "D1",
       "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ .nan, 0., 0., 0., 0. ]");
@@ -132,13 +132,15 @@ TEST(CalibrationFile, NonFiniteValuesAreNamed) {
 }
 
 TEST(CalibrationFile, RectifiedRequiresNoDistortion) {
-  const fs::path f = TempFile("rect.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "rect.yml";
   WriteWithKey(f, "rectified", "rectified: 1");
   ExpectKeyError([&] { LoadCalibration(f); }, "rect.yml", "rectified");
 }
 
 TEST(CalibrationFile, NotARotationIsNamed) {
-  const fs::path f = TempFile("rot.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "rot.yml";
   WriteWithKey(f, "R",
                "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 2., 0., 0., 0., "
                "1., 0., 0., 0., 1. ]");
@@ -146,16 +148,18 @@ TEST(CalibrationFile, NotARotationIsNamed) {
 }
 
 TEST(CalibrationFile, MissingOrGarbageFileIsNamed) {
-  ExpectFileError([&] { LoadCalibration(TempFile("does_not_exist.yml")); }, "does_not_exist.yml",
+  const pointing::testing::ScratchDir dir;
+  ExpectFileError([&] { LoadCalibration(dir / "does_not_exist.yml"); }, "does_not_exist.yml",
                   "not found");
-  const fs::path f = TempFile("garbage.yml");
+  const fs::path f = dir / "garbage.yml";
   std::ofstream(f) << "%YAML:1.0\n[[[ not yaml";
   ExpectFileError([&] { LoadCalibration(f); }, "garbage.yml", "");
 }
 
 // Found by fuzz/calibration_fuzzer.cpp: a document whose root is not a mapping made OpenCV assert.
 TEST(CalibrationFile, RootThatIsNotAMappingIsAFileError) {
-  const fs::path f = TempFile("notmap.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "notmap.yml";
   std::ofstream(f) << "%YAML:1.0\n--%YAM-L:1.";
   ExpectFileError([&] { LoadCalibration(f); }, "notmap.yml", "");
   std::ofstream(f) << "%YAML:1.0\n---\n- 1\n- 2\n";
@@ -164,7 +168,8 @@ TEST(CalibrationFile, RootThatIsNotAMappingIsAFileError) {
 
 // Found by fuzzing: an empty key inside a matrix made OpenCV's parser throw std::length_error.
 TEST(CalibrationFile, EmptyKeyIsAFileError) {
-  const fs::path f = TempFile("emptykey.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "emptykey.yml";
   std::ofstream(f)
       << "%YAML:1.0\n---\nimage_width: 640\nK1: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
          "   dt: d\n   : d\n   data: [ 1., 0., 0. ]\n";
@@ -173,7 +178,8 @@ TEST(CalibrationFile, EmptyKeyIsAFileError) {
 
 // Found by fuzzing: rows: 3000000 made OpenCV try to allocate 48 GB.
 TEST(CalibrationFile, AbsurdMatrixSizeIsRejectedBeforeAllocation) {
-  const fs::path f = TempFile("huge.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "huge.yml";
   WriteWithKey(f, "K1",
                "K1: !!opencv-matrix\n   rows: 3000000000\n   cols: 3\n   dt: d\n   data: [ 1. ]");
   ExpectKeyError([&] { LoadCalibration(f); }, "huge.yml", "K1.rows");  // beyond an int
@@ -186,7 +192,8 @@ TEST(CalibrationFile, AbsurdMatrixSizeIsRejectedBeforeAllocation) {
 
 // Found by fuzzing: a NUL byte made OpenCV's YAML parser loop forever.
 TEST(CalibrationFile, NulByteIsAFileErrorNotAHang) {
-  const fs::path f = TempFile("nul.yml");
+  const pointing::testing::ScratchDir dir;
+  const fs::path f = dir / "nul.yml";
   const std::string text(
       "%YAML:1.0\n --\xff-\xd1hYAML:1.0\n- --\xff\xd1h ---\xff:-0:1\xff)\0\0\0\0\n-\n", 49);
   std::ofstream(f, std::ios::binary) << text;
@@ -194,9 +201,10 @@ TEST(CalibrationFile, NulByteIsAFileErrorNotAHang) {
 }
 
 TEST(CalibrationFile, StructureThatHangsOpenCvIsAFileErrorNotAHang) {
+  const pointing::testing::ScratchDir dir;
   // Found by fuzz_calibration (fuzz/corpus/calibration/hang-b20409ac.yml, minimised): OpenCV
   // 4.6's YAML parser never returns on it.
-  const fs::path f = TempFile("hang.yml");
+  const fs::path f = dir / "hang.yml";
   std::ofstream(f, std::ios::binary) << "%YAML:1.\n---L:0\n- -- \n";
   ExpectFileError([&] { LoadCalibration(f); }, "hang.yml", "YAML");
   // A second one (CI's fuzz run), a valid YAML map for yaml-cpp: OpenCV no longer reads the file.

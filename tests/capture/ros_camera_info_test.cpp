@@ -7,6 +7,7 @@
 
 #include "capture/calibration.h"
 #include "common/check.h"
+#include "support/scratch_dir.h"
 #include "test_util.h"
 
 namespace pointing::capture {
@@ -37,7 +38,8 @@ void WriteCameraInfo(const fs::path& file, const std::string& name, int w, int h
 
 TEST(LoadRosCameraInfoPair, HandWrittenRectifiedPair) {
   // Known answer by hand: fx = 500, P2[0][3] = -fx * B = -60 -> B = 0.12 m, T = (-0.12, 0, 0).
-  const fs::path dir = testing::FreshDir("ros");
+  const pointing::testing::ScratchDir dir_scratch("ros");
+  const fs::path dir = dir_scratch.path();
   const cv::Matx33d K(500, 0, 320, 0, 500, 240, 0, 0, 1);
   const cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
   WriteCameraInfo(dir / "left.yaml", "left", 640, 480, K, D, cv::Matx33d::eye(),
@@ -69,7 +71,8 @@ TEST(LoadRosCameraInfoPair, RecoversTheStereoExtrinsicsOfARectifiedPair) {
   cv::Mat R1, R2, P1, P2, Q;
   cv::stereoRectify(cv::Mat(K1), D1, cv::Mat(K2), D2, {640, 480}, cv::Mat(R), cv::Mat(T), R1, R2,
                     P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0);
-  const fs::path dir = testing::FreshDir("ros");
+  const pointing::testing::ScratchDir dir_scratch("ros");
+  const fs::path dir = dir_scratch.path();
   WriteCameraInfo(dir / "left.yaml", "left", 640, 480, K1, D1, cv::Matx33d(R1), cv::Matx34d(P1));
   WriteCameraInfo(dir / "right.yaml", "right", 640, 480, K2, D2, cv::Matx33d(R2), cv::Matx34d(P2));
   const StereoCalibration c = LoadRosCameraInfoPair(dir / "left.yaml", dir / "right.yaml");
@@ -82,7 +85,8 @@ TEST(LoadRosCameraInfoPair, RecoversTheStereoExtrinsicsOfARectifiedPair) {
 }
 
 TEST(LoadRosCameraInfoPair, MalformedFilesNameTheFileAndKey) {
-  const fs::path dir = testing::FreshDir("ros");
+  const pointing::testing::ScratchDir dir_scratch("ros");
+  const fs::path dir = dir_scratch.path();
   const cv::Matx33d K(500, 0, 320, 0, 500, 240, 0, 0, 1);
   const cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
   WriteCameraInfo(dir / "left.yaml", "left", 640, 480, K, D, cv::Matx33d::eye(),

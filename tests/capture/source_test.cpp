@@ -13,6 +13,7 @@
 #include "capture/take_writer.h"
 #include "common/check.h"
 #include "dataset/io.h"
+#include "support/scratch_dir.h"
 #include "test_util.h"
 
 #include <nlohmann/json.hpp>
@@ -21,7 +22,6 @@ namespace pointing::capture {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::FreshDir;
 using testing::RunCommand;
 
 /// A BGR image whose pixels encode (frame, side) so a test can check what it got.
@@ -70,7 +70,8 @@ TEST(OpenSource, UnknownSchemeListsTheKnownOnes) {
 }
 
 TEST(OpenSource, UnknownQueryKeyIsAnError) {
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   const std::string m = MessageOf([&] { OpenSource("recording:" + dir.string() + "?speed=2"); });
   EXPECT_NE(m.find("unknown source option 'speed'"), std::string::npos) << m;
   EXPECT_NE(m.find("realtime"), std::string::npos) << m;
@@ -95,11 +96,13 @@ TEST(OpenSource, NonVideoDeviceSaysWhatWasTried) {
 
 TEST(OpenSource, MissingTakeIsAnError) {
   EXPECT_THROW(OpenSource("recording:/nonexistent/pointing/take"), SourceError);
-  const fs::path dir = FreshDir("empty");
+  const pointing::testing::ScratchDir dir_scratch("empty");
+  const fs::path dir = dir_scratch.path();
   const std::string m = MessageOf([&] { OpenSource("recording:" + dir.string()); });
   EXPECT_NE(m.find("frames.csv"), std::string::npos) << m;
   // A dataset root instead of a take: the message points at a take with images.
-  const fs::path dataset = FreshDir("dataset");
+  const pointing::testing::ScratchDir dataset_scratch("dataset");
+  const fs::path dataset = dataset_scratch.path();
   std::ofstream(dataset / "scene.yml") << "format_version: 1\n";
   fs::create_directories(dataset / "s01" / "take01");
   dataset::WriteFrames(dataset / "s01" / "take01" / "frames.csv", dataset::FrameIndex{});
@@ -126,7 +129,8 @@ std::vector<StereoFrame> WriteStereoTake(const fs::path& dir, int n, double fps)
 }
 
 TEST(RecordingSource, ReplaysATakeFrameExact) {
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   const auto written = WriteStereoTake(dir, 12, 30.0);
   auto source = OpenSource("recording:" + dir.string() + "?realtime=0");
   StereoFrame f;
@@ -152,7 +156,8 @@ TEST(RecordingSource, ReplaysATakeFrameExact) {
 }
 
 TEST(RecordingSource, LoopReplaysTheTakeWithContinuingFramesAndTimes) {
-  const fs::path dir = FreshDir("take_loop");
+  const pointing::testing::ScratchDir dir_scratch("take_loop");
+  const fs::path dir = dir_scratch.path();
   const auto written = WriteStereoTake(dir, 4, 10.0);
   auto source = OpenSource("recording:" + dir.string() + "?realtime=0&loop=3");
   StereoFrame f;
@@ -168,7 +173,8 @@ TEST(RecordingSource, LoopReplaysTheTakeWithContinuingFramesAndTimes) {
 }
 
 TEST(RecordingSource, RealtimeReplayFollowsTheTimestamps) {
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   WriteStereoTake(dir, 6, 20.0);  // 5 intervals of 50 ms
   auto source = OpenSource("recording:" + dir.string());
   StereoFrame f;
@@ -182,7 +188,8 @@ TEST(RecordingSource, RealtimeReplayFollowsTheTimestamps) {
 }
 
 TEST(RecordingSource, CarriesTheTakesCalibration) {
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   TakeWriter writer(dir);
   StereoFrame f;
   f.left = Pattern(0, 0);
@@ -202,7 +209,8 @@ TEST(RecordingSource, CarriesTheTakesCalibration) {
 }
 
 TEST(RecordingSource, LeftRightSizeMismatchSkipsTheFrameNamingIt) {
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   fs::create_directories(dir / "left");
   fs::create_directories(dir / "right");
   cv::imwrite((dir / "left/0.png").string(), Pattern(0, 0, {64, 48}));
@@ -221,7 +229,8 @@ TEST(RecordingSource, LeftRightSizeMismatchSkipsTheFrameNamingIt) {
 TEST(RecordingSource, MissingOrCorruptFramesAreSkippedAndCounted) {
   // Issue 9: a recording with missing or corrupt frames is replayed without them, each skip
   // counted and its reason (naming the file) in error().
-  const fs::path dir = FreshDir("take_skips");
+  const pointing::testing::ScratchDir dir_scratch("take_skips");
+  const fs::path dir = dir_scratch.path();
   fs::create_directories(dir / "left");
   fs::create_directories(dir / "right");
   const cv::Mat image(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
@@ -258,7 +267,8 @@ TEST(RecordingSource, MissingOrCorruptFramesAreSkippedAndCounted) {
 }
 
 TEST(RgbdSource, ReplaysColourAndDepth) {
-  const fs::path dir = FreshDir("take");
+  const pointing::testing::ScratchDir dir_scratch("take");
+  const fs::path dir = dir_scratch.path();
   TakeWriter writer(dir);
   std::vector<cv::Mat> depths;
   for (int i = 0; i < 4; ++i) {
@@ -311,7 +321,8 @@ void WriteVideo(const fs::path& file, cv::Size size, int frames,
 }
 
 TEST(VideoSource, PairsTwoVideosFrameByFrame) {
-  const fs::path dir = FreshDir("video");
+  const pointing::testing::ScratchDir dir_scratch("video");
+  const fs::path dir = dir_scratch.path();
   const cv::Size size(96, 64);
   WriteVideo(dir / "left.avi", size, 15,
              [&](int i) { return cv::Mat(size, CV_8UC3, cv::Scalar::all(Level(i, 0))); });
@@ -335,7 +346,8 @@ TEST(VideoSource, PairsTwoVideosFrameByFrame) {
 }
 
 TEST(VideoSource, CountsFramesOfTheLongerVideoAsUnpaired) {
-  const fs::path dir = FreshDir("video");
+  const pointing::testing::ScratchDir dir_scratch("video");
+  const fs::path dir = dir_scratch.path();
   const cv::Size size(96, 64);
   WriteVideo(dir / "left.avi", size, 12,
              [&](int i) { return cv::Mat(size, CV_8UC3, cv::Scalar::all(Level(i, 0))); });
@@ -352,7 +364,8 @@ TEST(VideoSource, CountsFramesOfTheLongerVideoAsUnpaired) {
 }
 
 TEST(VideoSource, SplitsASideBySideVideo) {
-  const fs::path dir = FreshDir("video");
+  const pointing::testing::ScratchDir dir_scratch("video");
+  const fs::path dir = dir_scratch.path();
   const cv::Size size(2 * 80, 60);
   WriteVideo(dir / "sbs.avi", size, 8, [&](int i) {
     cv::Mat m(size, CV_8UC3);
@@ -375,7 +388,8 @@ TEST(VideoSource, SplitsASideBySideVideo) {
 }
 
 TEST(VideoSource, DifferentSizesAreAnError) {
-  const fs::path dir = FreshDir("video");
+  const pointing::testing::ScratchDir dir_scratch("video");
+  const fs::path dir = dir_scratch.path();
   WriteVideo(dir / "left.avi", {96, 64}, 3,
              [](int) { return cv::Mat(64, 96, CV_8UC3, cv::Scalar::all(9)); });
   WriteVideo(dir / "right.avi", {48, 32}, 3,
@@ -391,7 +405,8 @@ TEST(VideoSource, DifferentSizesAreAnError) {
 }
 
 TEST(Tools, BadInputExitsTwoWithOneLine) {
-  const fs::path dir = FreshDir("cli");
+  const pointing::testing::ScratchDir dir_scratch("cli");
+  const fs::path dir = dir_scratch.path();
   const auto unknown =
       RunCommand(std::string(POINTING_REPLAY_EXE) + " --source usb:/dev/video0", dir);
   EXPECT_EQ(unknown.exit_code, 2);
@@ -423,7 +438,8 @@ TEST(Tools, BadInputExitsTwoWithOneLine) {
 }
 
 TEST(Tools, ReplayPrintsStatisticsOfATake) {
-  const fs::path dir = FreshDir("cli");
+  const pointing::testing::ScratchDir dir_scratch("cli");
+  const fs::path dir = dir_scratch.path();
   const fs::path take = dir / "take";
   WriteStereoTake(take, 10, 30.0);
   const auto r = RunCommand(std::string(POINTING_REPLAY_EXE) +

@@ -11,17 +11,6 @@
 
 namespace pointing::capture::testing {
 
-/// A fresh, empty folder under the system temp dir, unique per test and process.
-inline std::filesystem::path FreshDir(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("pointing_capture_" + std::to_string(::getpid())) /
-      (std::string(info->test_suite_name()) + "." + info->name()) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 struct CommandResult {
   int exit_code = -1;
   std::string out;  ///< stdout

@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "dataset/io.h"
 #include "eval/evaluate.h"
+#include "support/scratch_dir.h"
 #include "synthetic_takes.h"
 #include "training/training.h"
 
@@ -40,10 +42,8 @@ CliRun RunEval(const std::string& args, const fs::path& work) {
 class EvalCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    work_ = fs::temp_directory_path() /
-            ("pointing_eval_cli_" +
-             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(work_);
+    scratch_.emplace();
+    work_ = scratch_->path();
     fs::create_directories(work_);
     data_ = work_ / "data";
     dataset::Dataset d = testing::MakeDataset(2);
@@ -55,7 +55,7 @@ class EvalCli : public ::testing::Test {
     }
     training::SaveModels(work_ / "models", MakeTrainer()(d, {"s1", "s2"}));
   }
-  void TearDown() override { fs::remove_all(work_); }
+  void TearDown() override { scratch_.reset(); }
 
   // Replaces line `line` (0 = the header) of `file` with `with`.
   void EditLine(const fs::path& file, int line, const std::string& with) {
@@ -78,6 +78,7 @@ class EvalCli : public ::testing::Test {
            (work_ / "models").string() + " --no-plots";
   }
 
+  std::optional<pointing::testing::ScratchDir> scratch_;  // per process and test
   fs::path work_, data_;
 };
 

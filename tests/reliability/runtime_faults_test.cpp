@@ -16,6 +16,7 @@
 #include "common/atomic_file.h"
 #include "dataset/io.h"
 #include "sim/simulator.h"
+#include "support/scratch_dir.h"
 
 namespace pointing {
 namespace {
@@ -69,8 +70,9 @@ struct RobotRun {
 // runs pointing-robot on it.
 RobotRun RenderAndRun(sim::Scenario scenario) {
   const std::string name(sim::ToString(scenario));
-  const fs::path root = fs::temp_directory_path() / ("pointing_reliability_" + name);
-  fs::remove_all(root);
+  // Everything the checks need is read into RobotRun below, so the renders go with `scratch`.
+  const pointing::testing::ScratchDir scratch(name);
+  const fs::path root = scratch.path();
   sim::SimulatorOptions options;
   options.subjects = 1;
   options.seed = 2;

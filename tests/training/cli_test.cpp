@@ -5,12 +5,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "../eval/synthetic_takes.h"
 #include "dataset/io.h"
 #include "hmm/model_io.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::training {
 namespace {
@@ -20,10 +22,8 @@ namespace fs = std::filesystem;
 class TrainCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    work_ = fs::temp_directory_path() /
-            ("pointing_train_cli_" +
-             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(work_);
+    scratch_.emplace();
+    work_ = scratch_->path();
     const fs::path data = work_ / "data";
     dataset::Dataset d = eval::testing::MakeDataset(2);
     fs::create_directories(data);
@@ -33,7 +33,7 @@ class TrainCli : public ::testing::Test {
       dataset::WriteTake(take);
     }
   }
-  void TearDown() override { fs::remove_all(work_); }
+  void TearDown() override { scratch_.reset(); }
 
   // Exit code of pointing-train on the dataset with `args`, models into work_/models.
   int Train(const std::string& args) {
@@ -54,6 +54,7 @@ class TrainCli : public ::testing::Test {
     return hmm::LoadSpottingModel(work_ / "models" / hmm::kSpottingFile).options();
   }
 
+  std::optional<pointing::testing::ScratchDir> scratch_;  // per process and test
   fs::path work_;
 };
 
