@@ -100,47 +100,42 @@ int ReadPositiveInt(const YamlReader& r, const YAML::Node& fs, const std::string
   return v;
 }
 
-void CheckIntrinsics(const cv::Matx33d& K, const std::string& file, const std::string& key) {
+void CheckIntrinsics(const YamlReader& r, const cv::Matx33d& K, const std::string& key) {
   if (!(K(0, 0) > 0 && K(1, 1) > 0) || K(2, 2) != 1.0 || K(1, 0) != 0 || K(2, 0) != 0 ||
       K(2, 1) != 0) {
-    throw FileError(file, key,
-                    "expected a camera matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0");
+    r.Fail(key, "expected a camera matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0");
   }
 }
 
-}  // namespace
-
-namespace {
 StereoCalibration LoadCalibrationUnchecked(const std::filesystem::path& yml) {
-  const std::string file = yml.string();
   const YAML::Node fs = OpenForRead(yml);
-  const YamlReader r(file);
+  const YamlReader r(yml.string());
   StereoCalibration c;
   c.image_width = ReadPositiveInt(r, fs, "image_width");
   c.image_height = ReadPositiveInt(r, fs, "image_height");
   c.K1 = ReadMatx33(r, fs, "K1");
-  CheckIntrinsics(c.K1, file, "K1");
+  CheckIntrinsics(r, c.K1, "K1");
   c.D1 = ReadDistortion(r, fs, "D1");
   c.K2 = ReadMatx33(r, fs, "K2");
-  CheckIntrinsics(c.K2, file, "K2");
+  CheckIntrinsics(r, c.K2, "K2");
   c.D2 = ReadDistortion(r, fs, "D2");
   c.R = ReadMatx33(r, fs, "R");
   const cv::Matx33d RtR = c.R.t() * c.R;
   if (cv::norm(RtR - cv::Matx33d::eye()) > 1e-4 || cv::determinant(c.R) < 0) {
-    throw FileError(file, "R", "expected a rotation matrix (orthonormal, det +1)");
+    r.Fail("R", "expected a rotation matrix (orthonormal, det +1)");
   }
   const cv::Mat T = ReadMat(r, fs, "T");
-  if (T.total() != 3) throw FileError(file, "T", "expected a 3-vector (3x1)");
+  if (T.total() != 3) r.Fail("T", "expected a 3-vector (3x1)");
   c.T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
-  if (!(cv::norm(c.T) > 0)) throw FileError(file, "T", "expected a non-zero baseline");
+  if (!(cv::norm(c.T) > 0)) r.Fail("T", "expected a non-zero baseline");
   const YAML::Node rect = fs["rectified"];
-  if (!rect || rect.IsNull()) throw FileError(file, "rectified", "missing (expected 0 or 1)");
+  if (!rect || rect.IsNull()) r.Fail("rectified", "missing (expected 0 or 1)");
   const int rect_value = r.Scalar<int>(rect, "rectified", "0 or 1");
-  if (rect_value != 0 && rect_value != 1) throw FileError(file, "rectified", "expected 0 or 1");
+  if (rect_value != 0 && rect_value != 1) r.Fail("rectified", "expected 0 or 1");
   c.rectified = rect_value == 1;
   if (c.rectified && (cv::countNonZero(c.D1) || cv::countNonZero(c.D2) ||
                       cv::norm(c.R - cv::Matx33d::eye()) > 1e-9)) {
-    throw FileError(file, "rectified", "rectified: 1 requires D1 = D2 = 0 and R = I");
+    r.Fail("rectified", "rectified: 1 requires D1 = D2 = 0 and R = I");
   }
   return c;
 }
