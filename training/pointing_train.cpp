@@ -134,6 +134,7 @@ int Run(int argc, char** argv) {
   if (options.spotting.observed_extension && !options.spotting.observed_hand)
     throw po::error("--observed-extension needs --features observed_hand or observed_velocity");
   options.spotting.Validate();
+  if (std::string why; !options.hemisphere.IsValid(&why)) throw po::error("stage 1: " + why);
   options.subjects = SplitList(subjects);
   options.exclude_subjects = SplitList(exclude);
 

@@ -96,14 +96,31 @@ Eigen::MatrixXd NeighbourGaussian(const HemisphereGrid& grid, const HemisphereOp
 
 }  // namespace
 
+bool HemisphereOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (!(transition_sigma_deg > 0)) return fail("transition_sigma_deg must be > 0");
+  if (!(transition_cutoff_deg >= 0)) return fail("transition_cutoff_deg must be >= 0");
+  if (!(jump_probability >= 0 && jump_probability < 1))
+    return fail("jump_probability must be in [0, 1)");
+  if (components < 1) return fail("components must be >= 1");
+  if (!(covariance_floor > 0)) return fail("covariance_floor must be > 0");
+  if (min_samples_per_state < 0) return fail("min_samples_per_state must be >= 0");
+  if (!(prior_sigma > 0)) return fail("prior_sigma must be > 0");
+  if (!(small_gesture_radius > 0)) return fail("small_gesture_radius must be > 0");
+  if (em_max_iterations < 0) return fail("em_max_iterations must be >= 0");
+  if (!(em_tolerance >= 0)) return fail("em_tolerance must be >= 0");
+  if (!(direction_radius >= 0.5 && direction_radius <= 100))
+    return fail("direction_radius must be in [0.5, 100] arm lengths");
+  return true;
+}
+
 Eigen::MatrixXd HemisphereModel::Transitions(const HemisphereGrid& grid,
                                              const HemisphereOptions& options) {
-  POINTING_CHECK(options.transition_sigma_deg > 0, "transition_sigma_deg must be > 0");
-  POINTING_CHECK(options.transition_cutoff_deg >= 0, "transition_cutoff_deg must be >= 0");
-  POINTING_CHECK(options.jump_probability >= 0 && options.jump_probability < 1,
-                 "jump_probability must be in [0, 1)");
-  POINTING_CHECK(options.direction_radius >= 0.5 && options.direction_radius <= 100,
-                 "direction_radius must be in [0.5, 100] arm lengths");
+  std::string why;
+  POINTING_CHECK(options.IsValid(&why), "HemisphereOptions: " + why);
   const double p = options.jump_probability;
   return ((1.0 - p) * NeighbourGaussian(grid, options)).array() + p / grid.size();
 }

@@ -83,6 +83,9 @@ struct HemisphereOptions {
   /// shoulder) / arm_length. Seen from the head, which sits ~0.3 m from the shoulder, one grid
   /// step at one arm length spans up to ~1.7x its angle; a larger sphere shrinks that parallax.
   double direction_radius = 1.0;
+
+  /// false with a message naming the first bad field (e.g. "jump_probability must be in [0, 1)").
+  bool IsValid(std::string* why = nullptr) const;
 };
 
 /// One labelled training sample: an observation in the arm frame and the state of its direction.

@@ -334,6 +334,9 @@ HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
   if (!(o.transition_sigma_deg > 0)) r.Fail("options.transition_sigma_deg", "expected > 0");
   if (!(o.transition_cutoff_deg >= 0)) r.Fail("options.transition_cutoff_deg", "expected >= 0");
   if (o.components < 1) r.Fail("options.components", "expected >= 1");
+  // The rest (covariance_floor, prior_sigma, ...) as the model checks them, so a bad value is a
+  // FileError here and not the model's std::invalid_argument.
+  if (std::string why; !o.IsValid(&why)) r.Fail("options", why);
   const HemisphereGrid grid;
   const YAML::Node states = r.Get(root, "states", "");
   if (!states.IsSequence() || static_cast<int>(states.size()) != grid.size())

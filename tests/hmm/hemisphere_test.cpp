@@ -72,6 +72,32 @@ TEST(HemisphereModel, TransitionsAreAGaussianOverNeighboursOnly) {
   }
 }
 
+TEST(HemisphereOptions, IsValidNamesTheFirstBadField) {
+  EXPECT_TRUE(HemisphereOptions{}.IsValid());
+  const auto why = [](auto edit) {
+    HemisphereOptions o;
+    edit(o);
+    std::string message;
+    EXPECT_FALSE(o.IsValid(&message));
+    return message;
+  };
+  EXPECT_EQ(why([](HemisphereOptions& o) { o.jump_probability = 1.0; }),
+            "jump_probability must be in [0, 1)");
+  EXPECT_EQ(why([](HemisphereOptions& o) { o.jump_probability = -0.1; }),
+            "jump_probability must be in [0, 1)");
+  EXPECT_EQ(why([](HemisphereOptions& o) { o.transition_sigma_deg = 0; }),
+            "transition_sigma_deg must be > 0");
+  EXPECT_EQ(why([](HemisphereOptions& o) { o.components = 0; }), "components must be >= 1");
+  EXPECT_EQ(why([](HemisphereOptions& o) { o.prior_sigma = std::nan(""); }),
+            "prior_sigma must be > 0");
+  EXPECT_EQ(why([](HemisphereOptions& o) { o.direction_radius = 0.4; }),
+            "direction_radius must be in [0.5, 100] arm lengths");
+  // The model refuses what IsValid refuses.
+  HemisphereOptions bad;
+  bad.covariance_floor = 0;
+  EXPECT_THROW(HemisphereModel::Prior(bad), std::invalid_argument);
+}
+
 TEST(HemisphereFilter, FollowsAHandThatRisesFromRestToAState) {
   // Training samples: large gestures on the sphere and small ones at 0.55 of it, with noise.
   const HemisphereGrid grid;

@@ -187,6 +187,20 @@ TEST_F(ModelIo, HemisphereDirectionRadius) {
   EXPECT_THROW(HemisphereModel::Prior(o), std::invalid_argument);
 }
 
+// Options the loader has no key-level check for are still checked as the model checks them, so
+// a bad one is a FileError, not the model's std::invalid_argument (the fuzzers' contract).
+TEST_F(ModelIo, HemisphereOptionsTheModelRefusesAreFileErrors) {
+  const fs::path p = dir_ / kHemisphereFile;
+  SaveHemisphereModel(p, HemisphereModel::Prior());
+  for (const char* key : {"prior_sigma", "covariance_floor", "small_gesture_radius"}) {
+    const std::string text = std::regex_replace(
+        ReadTextFile(p), std::regex(std::string(key) + ": [0-9.e-]+"), std::string(key) + ": 0");
+    ASSERT_NE(text, ReadTextFile(p)) << key;
+    WriteFileAtomically(dir_ / "bad.yml", text);
+    EXPECT_EQ(WhereLoadFails(LoadHemisphereModel, dir_ / "bad.yml"), "options") << key;
+  }
+}
+
 // Files written before `observed_velocity` existed hold 9 features and load as such; a true flag
 // without the observed hand is refused by key.
 TEST_F(ModelIo, SpottingFileWithoutObservedVelocityIsTheNineFeatureModel) {

@@ -68,6 +68,7 @@ bool EvalOptions::IsValid(std::string* why) const {
   std::string sub;
   if (!estimators.IsValid(&sub)) return fail("estimators: " + sub);
   if (!task.IsValid(&sub)) return fail("task: " + sub);
+  if (!training.hemisphere.IsValid(&sub)) return fail("stage 1: " + sub);
   if (!(cascade.decision_lag_s >= 0 && cascade.decision_lag_s <= 10))
     return fail("cascade.decision_lag_s must be in [0, 10] s");
   return true;
