@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -173,6 +174,16 @@ TEST(PointingCalibrate, JsonReportOnTheChessboardPairs) {
                                        dir);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--board"), std::string::npos) << bad.err;
+
+  // An --out that cannot be written fails before the pairs are read (here: none exist).
+  std::ofstream(dir / "a_file") << "x";
+  const auto unwritable = testing::RunCommand(std::string(POINTING_CALIBRATE_EXE) + " --pairs " +
+                                                  (dir / "no_pairs").string() + " --out " +
+                                                  (dir / "a_file" / "c.yml").string(),
+                                              dir);
+  EXPECT_EQ(unwritable.exit_code, 2);
+  EXPECT_NE(unwritable.err.find("a_file/c.yml: cannot write: Not a directory"), std::string::npos)
+      << unwritable.err;
 }
 
 }  // namespace

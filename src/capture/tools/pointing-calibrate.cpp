@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "capture/stereo_calibrate.h"
+#include "common/atomic_file.h"
 #include "common/cli.h"
 
 namespace po = boost::program_options;
@@ -55,6 +56,8 @@ int Run(int argc, char** argv) {
   }
   po::notify(vm);
   if (!(square_m > 0)) throw po::error("--square must be positive (metres)");
+  // calibration.yml is written after the calibration: a path that cannot take it fails now.
+  pointing::CheckWritable(out);
 
   StereoCalibrateOptions options;
   options.board.inner_corners = ParseBoard(board_text);
