@@ -22,3 +22,12 @@ if(TARGET pointing_track AND TARGET pointing_hmm AND EXISTS ${PROJECT_SOURCE_DIR
   target_link_options(pipeline_allocation_chain_test PRIVATE -rdynamic)
   target_compile_definitions(pipeline_allocation_chain_test PRIVATE POINTING_ALLOCATION_WHOLE_CHAIN=1)
 endif()
+
+# pointing-recognize run as a user runs it, on the shipped sample's tracks.
+if(TARGET pointing-recognize)
+  pointing_add_test(pipeline_recognize_cli_test SOURCES recognize_cli_test.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(pipeline_recognize_cli_test PRIVATE
+    POINTING_RECOGNIZE_BIN="$<TARGET_FILE:pointing-recognize>")
+  add_dependencies(pipeline_recognize_cli_test pointing-recognize)
+endif()

@@ -11,9 +11,9 @@
 #include <boost/program_options.hpp>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
+#include "common/atomic_file.h"
 #include "common/check.h"
 #include "common/cli.h"
 #include "dataset/io.h"
@@ -143,8 +143,10 @@ int Run(int argc, char** argv) {
     throw std::invalid_argument("--phases must be cascade, labels or auto, not '" + phases + "'");
   }
 
-  const Input input = ReadInput(vm);
   const bool evaluate_to_stdout = vm.count("evaluate") && vm["evaluate"].as<std::string>() == "-";
+  // The scores are written after the last take: a path that cannot take them fails now.
+  if (vm.count("evaluate") && !evaluate_to_stdout) CheckWritable(vm["evaluate"].as<std::string>());
+  const Input input = ReadInput(vm);
   std::unique_ptr<pipeline::EventSink> sink;
   if (vm.count("events")) {
     sink = pipeline::OpenSink(vm["events"].as<std::string>());
@@ -208,9 +210,7 @@ int Run(int argc, char** argv) {
     if (evaluate_to_stdout) {
       std::cout << text;
     } else {
-      std::ofstream out(vm["evaluate"].as<std::string>());
-      if (!out) throw FileError(vm["evaluate"].as<std::string>(), "", "cannot write the report");
-      out << text;
+      WriteFileAtomically(vm["evaluate"].as<std::string>(), text);
     }
   }
   return 0;
