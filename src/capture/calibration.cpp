@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <opencv2/core/persistence.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -68,10 +69,8 @@ cv::Mat ReadMat(const YamlReader& r, const YAML::Node& root, const std::string& 
                (data.IsDefined() && data.IsSequence() ? std::to_string(data.size()) + " numbers"
                                                       : YamlReader::Describe(data)));
   }
-  cv::Mat m(rows, cols, CV_64F);
-  for (std::size_t k = 0; k < n; ++k)
-    m.at<double>(static_cast<int>(k) / cols, static_cast<int>(k) % cols) =
-        r.Finite(data[k], key + ".data[" + std::to_string(k) + "]");
+  cv::Mat m(rows, cols, CV_64F);  // continuous, row-major: the order of `data`
+  r.Finite(data, key + ".data", std::span<double>(m.ptr<double>(), n));
   return m;
 }
 

@@ -46,8 +46,7 @@ std::vector<double> ReadMatrix(const YamlReader& r, const YAML::Node& root, cons
                               " numbers, got " + std::to_string(data.size()));
   }
   std::vector<double> values(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i)
-    values[i] = r.Finite(data[i], key + ".data[" + std::to_string(i) + "]");
+  r.Finite(data, key + ".data", values);
   return values;
 }
 
