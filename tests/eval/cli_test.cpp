@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 #include "dataset/io.h"
@@ -42,9 +41,6 @@ CliRun RunEval(const std::string& args, const fs::path& work) {
 class EvalCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    scratch_.emplace();
-    work_ = scratch_->path();
-    fs::create_directories(work_);
     data_ = work_ / "data";
     dataset::Dataset d = testing::MakeDataset(2);
     fs::create_directories(data_);
@@ -55,7 +51,6 @@ class EvalCli : public ::testing::Test {
     }
     training::SaveModels(work_ / "models", MakeTrainer()(d, {"s1", "s2"}));
   }
-  void TearDown() override { scratch_.reset(); }
 
   // Replaces line `line` (0 = the header) of `file` with `with`.
   void EditLine(const fs::path& file, int line, const std::string& with) {
@@ -78,8 +73,9 @@ class EvalCli : public ::testing::Test {
            (work_ / "models").string() + " --no-plots";
   }
 
-  std::optional<pointing::testing::ScratchDir> scratch_;  // per process and test
-  fs::path work_, data_;
+  const pointing::testing::ScratchDir scratch_;  // per process and test, gone with the fixture
+  const fs::path work_ = scratch_.path();
+  fs::path data_;
 };
 
 TEST_F(EvalCli, ScoresAGoodDataset) {

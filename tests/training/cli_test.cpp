@@ -5,7 +5,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <sstream>
 #include <string>
 
@@ -22,8 +21,6 @@ namespace fs = std::filesystem;
 class TrainCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    scratch_.emplace();
-    work_ = scratch_->path();
     const fs::path data = work_ / "data";
     dataset::Dataset d = eval::testing::MakeDataset(2);
     fs::create_directories(data);
@@ -33,7 +30,6 @@ class TrainCli : public ::testing::Test {
       dataset::WriteTake(take);
     }
   }
-  void TearDown() override { scratch_.reset(); }
 
   // Exit code of pointing-train on the dataset with `args`, models into work_/models.
   int Train(const std::string& args) {
@@ -54,8 +50,8 @@ class TrainCli : public ::testing::Test {
     return hmm::LoadSpottingModel(work_ / "models" / hmm::kSpottingFile).options();
   }
 
-  std::optional<pointing::testing::ScratchDir> scratch_;  // per process and test
-  fs::path work_;
+  const pointing::testing::ScratchDir scratch_;  // per process and test, gone with the fixture
+  const fs::path work_ = scratch_.path();
 };
 
 TEST_F(TrainCli, DecisionWindowIsWritten) {
