@@ -12,7 +12,8 @@
 #      src/pipeline/tools/evaluate-rendered.sh build-dir /tmp/r320 /tmp/r320-eval
 # Writes OUT_DIR/<subject>/<take>/{tracks.csv,labels.csv,events.jsonl,robot.log},
 # OUT_DIR/frames.json (per-estimator frame scores), OUT_DIR/gestures_<estimator>.json and prints a
-# Markdown table on stdout.
+# Markdown table on stdout. A `--models DIR` among the pointing-robot options is given to
+# pointing-recognize too, so both score the same models.
 set -euo pipefail
 if [ $# -lt 3 ]; then
   echo "usage: $0 BUILD_DIR DATASET OUT_DIR [pointing-robot options...]" >&2
@@ -20,6 +21,14 @@ if [ $# -lt 3 ]; then
 fi
 build=$1 data=$2 out=$3
 shift 3
+models=()
+args=("$@")
+for ((i = 0; i < ${#args[@]}; i++)); do
+  case ${args[i]} in
+    --models) [ $((i + 1)) -lt ${#args[@]} ] && models=(--models "${args[i + 1]}") ;;
+    --models=*) models=(--models "${args[i]#--models=}") ;;
+  esac
+done
 robot=$build/bin/pointing-robot recognize=$build/bin/pointing-recognize
 for exe in "$robot" "$recognize"; do
   [ -x "$exe" ] || { echo "$0: $exe not built" >&2; exit 2; }
@@ -42,10 +51,10 @@ for take in "$data"/*/*/; do
 done
 [ $takes -gt 0 ] || { echo "$0: no rendered labelled take under $data" >&2; exit 2; }
 
-"$recognize" --data "$out" --phases cascade --evaluate "$out/frames.json" --events /dev/null 2> /dev/null
+"$recognize" --data "$out" "${models[@]}" --phases cascade --evaluate "$out/frames.json" --events /dev/null 2> /dev/null
 estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior"
 for e in $estimators; do
-  "$recognize" --data "$out" --phases cascade --estimator "$e" --evaluate "$out/gestures_$e.json" \
+  "$recognize" --data "$out" "${models[@]}" --phases cascade --estimator "$e" --evaluate "$out/gestures_$e.json" \
     --events /dev/null 2> /dev/null
 done
 
