@@ -96,9 +96,9 @@ std::string BodyTrackerSummary::BriefReport() const {
   std::ostringstream out;
   out << "frames=" << frames << " detections full/hand=" << full_detections << "/"
       << hand_detections << " face VJ/fallback=" << face_viola_jones << "/" << face_fallback
-      << " failures=" << failures << " identity swaps=" << identity_swaps
-      << " observed head/left/right=" << observed_frames[0] << "/" << observed_frames[1] << "/"
-      << observed_frames[2];
+      << " failures=" << failures << " ambiguities/identity swaps=" << ambiguities << "/"
+      << identity_swaps << " observed head/left/right=" << observed_frames[0] << "/"
+      << observed_frames[1] << "/" << observed_frames[2];
   return out.str();
 }
 
@@ -145,6 +145,10 @@ struct BodyTracker::Impl {
   // Which hand is which is unknown: a hand was lost near the other (hands crossing in front of
   // the body). Hands are not reported until they rest on their own sides again.
   bool hands_ambiguous = false;
+  // Per hand, since the ambiguity began: tracked on every frame and within
+  // redetection.steady_hand_m of where it was then (`ambiguity_anchor`).
+  std::array<bool, 3> steady_since_ambiguity{};
+  std::array<Eigen::Vector3d, 3> ambiguity_anchor{};
   cv::Mat gray;
   // Per-frame storage, reserved once (no allocation per frame).
   std::vector<cv::Rect> exclude;        ///< hand detection's excluded windows
@@ -882,6 +886,18 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       if (d > 0.0 && near && !m.hands_ambiguous) {
         spdlog::debug("frame {}: hands ambiguous (lost near each other)", input.frame);
         m.hands_ambiguous = true;
+        ++summary_.ambiguities;
+        for (int i : {kLeft, kRight}) {
+          m.steady_since_ambiguity[i] = m.parts[i].tracked && !lost_now[i];
+          m.ambiguity_anchor[i] = m.parts[i].estimate;
+        }
+      } else if (m.hands_ambiguous) {
+        for (int i : {kLeft, kRight}) {
+          const Part& p = m.parts[i];
+          m.steady_since_ambiguity[i] =
+              m.steady_since_ambiguity[i] && p.tracked && !lost_now[i] &&
+              (p.estimate - m.ambiguity_anchor[i]).norm() <= options_.redetection.steady_hand_m;
+        }
       }
     }
     if (!m.parts[kHead].tracked) {
@@ -900,18 +916,30 @@ BodyState BodyTracker::Process(const FrameInput& input) {
 
   // Ambiguous hands are told apart again by the paper's side rule once it cannot be wrong: each
   // tracked hand rests (not front_of_face_m or more in front of the face, where crossed or
-  // raised hands are) clearly on one side, the two on different sides, or one so while the
-  // other is lost without memory. A pair on the wrong sides is swapped.
+  // raised hands are) clearly on one side, the two on different sides; or one so while the
+  // other is lost without memory, or raised in front of the face at least ambiguity_distance_m
+  // from it (a hand pointing across the body beside one hanging on its own side). A pair on the
+  // wrong sides is swapped.
   if (m.hands_ambiguous && m.parts[kHead].tracked) {
     const auto& ro = options_.redetection;
     const Eigen::Vector3d& face = m.parts[kHead].estimate;
     const Eigen::Vector3d person_left =
         PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
     const auto forgotten = [&](const Part& p) { return !p.tracked && !Remembers(p, ro); };
-    const int l = RestSide(m.parts[kLeft], face, person_left, ro);
-    const int r = RestSide(m.parts[kRight], face, person_left, ro);
-    const bool resolved = (l != 0 && r != 0 && l != r) || (l != 0 && forgotten(m.parts[kRight])) ||
-                          (r != 0 && forgotten(m.parts[kLeft]));
+    const auto raised_apart = [&](int raised, int resting) {
+      const Part& a = m.parts[raised];
+      const Part& b = m.parts[resting];
+      return ro.steady_hand_m > 0.0 && m.steady_since_ambiguity[resting] && a.tracked &&
+             a.failing == 0 && InFrontOfFace(face, a.estimate, ro) &&
+             (a.estimate - b.estimate).norm() >= ro.ambiguity_distance_m;
+    };
+    const Part& left = m.parts[kLeft];
+    const Part& right = m.parts[kRight];
+    const int l = RestSide(left, face, person_left, ro);
+    const int r = RestSide(right, face, person_left, ro);
+    const bool resolved = (l != 0 && r != 0 && l != r) ||
+                          (l != 0 && (forgotten(right) || raised_apart(kRight, kLeft))) ||
+                          (r != 0 && (forgotten(left) || raised_apart(kLeft, kRight)));
     if (resolved) {
       if (l < 0 || r > 0) {
         std::swap(m.parts[kLeft], m.parts[kRight]);

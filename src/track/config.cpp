@@ -192,31 +192,21 @@ std::span<const Field<TorsoOptions>> FieldsOf(const TorsoOptions&) {
 
 std::span<const Field<HandRedetectionOptions>> FieldsOf(const HandRedetectionOptions&) {
   using S = HandRedetectionOptions;
-  static const Field<S> fields[] = {POINTING_FIELD(S, face_half_width_m),
-                                    POINTING_FIELD(S, face_half_height_m),
-                                    POINTING_FIELD(S, face_drop_m),
-                                    POINTING_FIELD(S, max_reach_m),
-                                    POINTING_FIELD(S, max_behind_face_m),
-                                    POINTING_FIELD(S, continuity_sigma_m),
-                                    POINTING_FIELD(S, continuity_growth_m),
-                                    POINTING_FIELD(S, memory_gate_sigmas),
-                                    POINTING_FIELD(S, memory_frames),
-                                    POINTING_FIELD(S, max_hand_speed_mps),
-                                    POINTING_FIELD(S, confirm_frames),
-                                    POINTING_FIELD(S, own_side_prior),
-                                    POINTING_FIELD(S, other_side_prior),
-                                    POINTING_FIELD(S, min_side_m),
-                                    POINTING_FIELD(S, ambiguity_distance_m),
-                                    POINTING_FIELD(S, front_of_face_m),
-                                    POINTING_FIELD(S, raised_hand_any_side),
-                                    POINTING_FIELD(S, use_person_mask),
-                                    POINTING_FIELD(S, mask_refresh_frames),
-                                    POINTING_FIELD(S, person_memory_frames),
-                                    POINTING_FIELD(S, person_gate_m),
-                                    POINTING_FIELD(S, person_gate_growth_m),
-                                    POINTING_FIELD(S, fallback_min_skin_share),
-                                    POINTING_FIELD(S, walking_speed_mps),
-                                    POINTING_FIELD(S, heading_smoothing_s)};
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, face_half_width_m),    POINTING_FIELD(S, face_half_height_m),
+      POINTING_FIELD(S, face_drop_m),          POINTING_FIELD(S, max_reach_m),
+      POINTING_FIELD(S, max_behind_face_m),    POINTING_FIELD(S, continuity_sigma_m),
+      POINTING_FIELD(S, continuity_growth_m),  POINTING_FIELD(S, memory_gate_sigmas),
+      POINTING_FIELD(S, memory_frames),        POINTING_FIELD(S, max_hand_speed_mps),
+      POINTING_FIELD(S, confirm_frames),       POINTING_FIELD(S, own_side_prior),
+      POINTING_FIELD(S, other_side_prior),     POINTING_FIELD(S, min_side_m),
+      POINTING_FIELD(S, ambiguity_distance_m), POINTING_FIELD(S, steady_hand_m),
+      POINTING_FIELD(S, front_of_face_m),      POINTING_FIELD(S, raised_hand_any_side),
+      POINTING_FIELD(S, use_person_mask),      POINTING_FIELD(S, mask_refresh_frames),
+      POINTING_FIELD(S, person_memory_frames), POINTING_FIELD(S, person_gate_m),
+      POINTING_FIELD(S, person_gate_growth_m), POINTING_FIELD(S, fallback_min_skin_share),
+      POINTING_FIELD(S, walking_speed_mps),    POINTING_FIELD(S, heading_smoothing_s),
+  };
   return fields;
 }
 

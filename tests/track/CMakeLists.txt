@@ -1,6 +1,6 @@
 pointing_add_test(track_test
   SOURCES particle_filter_test.cpp body_tracker_test.cpp elbow_test.cpp torso_test.cpp config_test.cpp
-  LIBS pointing::track pointing::detect pointing::dataset ${OpenCV_LIBS})
+  LIBS pointing::track pointing::detect pointing::dataset spdlog::spdlog ${OpenCV_LIBS})
 # Issue 5 acceptance on takes rendered in memory by src/sim (640x480). Slow: renders and tracks
 # about 450 frames.
 pointing_add_test(track_rendered_test

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
+
+#include <spdlog/spdlog.h>
 
 #include "synthetic_scene.h"
 
@@ -108,6 +111,74 @@ TEST_F(BodyTrackerTest, HandsCrossingInDepthKeepTheirSides) {
   }
   EXPECT_LT(worst, 0.08) << "worst frame " << worst_frame;
   EXPECT_GE(both_observed, n - 4);
+}
+
+// The right hand sweeps over to the left one, which hangs still, and is lost there when it jumps
+// up in front of the face, pointing across the body (as the simulator's people do at a target on
+// their left). That makes the identities ambiguous.
+struct AcrossTheBody {
+  int right_reported = 0, left_reported = 0, right_wrong = 0, left_wrong = 0;
+  BodyTrackerSummary summary;
+};
+constexpr int kAcrossFrames = 45, kAcrossHoldFrom = 22;
+
+AcrossTheBody PointAcrossTheBody(const FacePhoto& photo, const BodyTrackerOptions& options) {
+  // POINTING_TEST_VERBOSE=2: the tracker's debug log too.
+  const char* verbose = std::getenv("POINTING_TEST_VERBOSE");
+  if (verbose && std::string_view(verbose) == "2") spdlog::set_level(spdlog::level::debug);
+  BodyTracker tracker(Camera640(), options);
+  AcrossTheBody out;
+  for (int i = 0; i < kAcrossFrames; ++i) {
+    Pose pose = Resting();
+    pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);  // resting: < front_of_face_m in front
+    if (i >= 10 && i < 14) {
+      const double s = (i - 9) / 4.0;
+      pose.right_hand = Eigen::Vector3d(-0.28 + 0.31 * s, 0.30 - 0.02 * s, 2.35 - 0.05 * s);
+    } else if (i >= 14) {
+      pose.right_hand = Eigen::Vector3d(0.24, -0.18, 2.15);
+    }
+    const auto frame = MakeFrame(Camera640(), photo, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    if (verbose) {
+      std::printf("%d L %s %.3f R %s %.3f\n", i, ToString(state.left_hand.status).data(),
+                  Error(state.left_hand, frame.truth.left_hand),
+                  ToString(state.right_hand.status).data(),
+                  Error(state.right_hand, frame.truth.right_hand));
+    }
+    if (i < kAcrossHoldFrom) continue;
+    if (state.right_hand.observed()) {
+      ++out.right_reported;
+      out.right_wrong += Error(state.right_hand, frame.truth.right_hand) >= 0.08;
+    }
+    if (state.left_hand.observed()) {
+      ++out.left_reported;
+      out.left_wrong += Error(state.left_hand, frame.truth.left_hand) >= 0.05;
+    }
+  }
+  out.summary = tracker.summary();
+  return out;
+}
+
+// The still hand on its own side settles the ambiguity, so both hands are reported, each on its
+// own hand, while the other points.
+TEST_F(BodyTrackerTest, HandPointingAcrossTheBodyBesideAStillHandIsReported) {
+  const AcrossTheBody r = PointAcrossTheBody(photo_, {});
+  ASSERT_GE(r.summary.ambiguities, 1) << "the scene no longer makes the hands ambiguous";
+  EXPECT_EQ(r.summary.identity_swaps, 0);
+  EXPECT_GE(r.right_reported, kAcrossFrames - kAcrossHoldFrom - 3);
+  EXPECT_GE(r.left_reported, kAcrossFrames - kAcrossHoldFrom - 3);
+  EXPECT_EQ(r.right_wrong, 0);
+  EXPECT_EQ(r.left_wrong, 0);
+}
+
+// steady_hand_m <= 0 is the rule before it: the raised hand keeps both unreported.
+TEST_F(BodyTrackerTest, WithoutTheStillHandRuleAPointingHandKeepsBothUnreported) {
+  BodyTrackerOptions options;
+  options.redetection.steady_hand_m = 0.0;
+  const AcrossTheBody r = PointAcrossTheBody(photo_, options);
+  ASSERT_GE(r.summary.ambiguities, 1);
+  EXPECT_EQ(r.right_reported, 0);
+  EXPECT_EQ(r.left_reported, 0);
 }
 
 TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
