@@ -917,9 +917,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   // Ambiguous hands are told apart again by the paper's side rule once it cannot be wrong: each
   // tracked hand rests (not front_of_face_m or more in front of the face, where crossed or
   // raised hands are) clearly on one side, the two on different sides; or one so while the
-  // other is lost without memory, or raised in front of the face at least ambiguity_distance_m
-  // from it (a hand pointing across the body beside one hanging on its own side). A pair on the
-  // wrong sides is swapped.
+  // other is lost without memory. A pair on the wrong sides is swapped. Also when a hand that
+  // stayed still since the ambiguity began rests on its own side and the other is raised in
+  // front of the face at least ambiguity_distance_m from it (a hand pointing across the body
+  // beside one hanging still).
   if (m.hands_ambiguous && m.parts[kHead].tracked) {
     const auto& ro = options_.redetection;
     const Eigen::Vector3d& face = m.parts[kHead].estimate;
@@ -937,16 +938,20 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Part& right = m.parts[kRight];
     const int l = RestSide(left, face, person_left, ro);
     const int r = RestSide(right, face, person_left, ro);
-    const bool resolved = (l != 0 && r != 0 && l != r) ||
-                          (l != 0 && (forgotten(right) || raised_apart(kRight, kLeft))) ||
-                          (r != 0 && (forgotten(left) || raised_apart(kLeft, kRight)));
-    if (resolved) {
-      if (l < 0 || r > 0) {
+    const bool by_sides =
+        (l != 0 && r != 0 && l != r) || (l != 0 && forgotten(right)) || (r != 0 && forgotten(left));
+    // The still hand kept its track, so it is told apart only on its own side, never swapped
+    // (on the other side it is more likely a false blob than the other hand).
+    const bool by_still_hand =
+        (l > 0 && raised_apart(kRight, kLeft)) || (r < 0 && raised_apart(kLeft, kRight));
+    if (by_sides || by_still_hand) {
+      if (by_sides && (l < 0 || r > 0)) {
         std::swap(m.parts[kLeft], m.parts[kRight]);
         ++summary_.identity_swaps;
       }
-      spdlog::debug("frame {}: hands told apart again{}", input.frame,
-                    l < 0 || r > 0 ? " (swapped)" : "");
+      spdlog::debug("frame {}: hands told apart again{}{}", input.frame,
+                    by_sides ? "" : " by the still hand",
+                    by_sides && (l < 0 || r > 0) ? " (swapped)" : "");
       m.hands_ambiguous = false;
     }
   }

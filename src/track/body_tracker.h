@@ -149,11 +149,11 @@ struct HandRedetectionOptions {
   /// vertical line), where the side rule tells them apart (swapping the two tracks if needed);
   /// metres, <= 0 = off.
   double ambiguity_distance_m = 0.3;
-  /// Ambiguous hands are also told apart when one rests on its own side, having stayed tracked
-  /// within this distance of where it was when the ambiguity began, and the other is raised in
-  /// front of the face at least ambiguity_distance_m from it (a hand pointing across the body
-  /// beside one hanging still): the still hand cannot have taken the other's place. Metres;
-  /// <= 0 = off (then a raised hand keeps both unreported until it rests).
+  /// Ambiguous hands are also told apart, without a swap, when one rests on its own side, having
+  /// stayed tracked within this distance of where it was when the ambiguity began, and the other
+  /// is raised in front of the face at least ambiguity_distance_m from it (a hand pointing across
+  /// the body beside one hanging still): the still hand cannot have taken the other's place.
+  /// Metres; <= 0 = off (then a raised hand keeps both unreported until it rests).
   double steady_hand_m = 0.1;
   /// A hand this much nearer the camera than the face is raised or crossed, not resting, metres
   /// (resting hands -0.12-0.09 m on rendered 320x240 takes, p5-p95; crossed arms ~0.2 m).

@@ -181,6 +181,37 @@ TEST_F(BodyTrackerTest, WithoutTheStillHandRuleAPointingHandKeepsBothUnreported)
   EXPECT_EQ(r.left_reported, 0);
 }
 
+// The right hand has moved over to rest by the left one, on the person's left, when the left
+// hand jumps up in front of the face: a still hand on the wrong side settles nothing (it may be a
+// false blob as well as the other hand), so no track is swapped and no hand is reported as the
+// other.
+TEST_F(BodyTrackerTest, StillHandOnTheOtherSideSwapsNothing) {
+  BodyTracker tracker(Camera640());
+  int wrong = 0;
+  for (int i = 0; i < 50; ++i) {
+    Pose pose = Resting();
+    const double s = std::clamp((i - 5) / 15.0, 0.0, 1.0);
+    pose.right_hand = Eigen::Vector3d(-0.28 + 0.36 * s, 0.30, 2.42);
+    pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);
+    if (i >= 28) pose.left_hand = Eigen::Vector3d(-0.20, -0.18, 2.15);
+    const auto frame = MakeFrame(Camera640(), photo_, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    wrong += state.left_hand.observed() && Error(state.left_hand, frame.truth.left_hand) > 0.1 &&
+             (state.left_hand.p_camera - *frame.truth.right_hand).norm() < 0.1;
+    wrong += state.right_hand.observed() && Error(state.right_hand, frame.truth.right_hand) > 0.1 &&
+             (state.right_hand.p_camera - *frame.truth.left_hand).norm() < 0.1;
+    if (std::getenv("POINTING_TEST_VERBOSE")) {
+      std::printf("%d L %s %.3f R %s %.3f\n", i, ToString(state.left_hand.status).data(),
+                  Error(state.left_hand, frame.truth.left_hand),
+                  ToString(state.right_hand.status).data(),
+                  Error(state.right_hand, frame.truth.right_hand));
+    }
+  }
+  ASSERT_GE(tracker.summary().ambiguities, 1) << "the scene no longer makes the hands ambiguous";
+  EXPECT_EQ(tracker.summary().identity_swaps, 0);
+  EXPECT_EQ(wrong, 0);
+}
+
 TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
   BodyTracker tracker(Camera640());
   int returned_at = -1, recovered_at = -1;
