@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# training/track_dataset.sh on the shipped sample: the rows it writes are pointing-track's own,
+# the labels, truth and scene come along, a prefix renames the subject (folder and meta.yml),
+# and a folder without scene.yml is refused with exit code 2.
+#   track_dataset_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1 src=$2
+script=$src/training/track_dataset.sh
+sample=$src/data/sample
+work=$(mktemp -d "${TMPDIR:-/tmp}/pointing_track_dataset_test.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+bash "$script" "$build" "$sample" "$work/out" x 2> "$work/log" || fail "script failed: $(cat "$work/log")"
+take=$work/out/x01/take01
+[ -f "$work/out/scene.yml" ] && cmp -s "$work/out/scene.yml" "$sample/scene.yml" || fail "scene.yml not copied"
+cmp -s "$take/labels.csv" "$sample/s01/take01/labels.csv" || fail "labels.csv not copied"
+cmp -s "$take/tracks_gt.csv" "$sample/s01/take01/tracks_gt.csv" || fail "tracks_gt.csv not copied"
+grep -qx "subject: x01" "$take/meta.yml" || fail "meta.yml subject not renamed: $(grep subject "$take/meta.yml")"
+# The rows are pointing-track's, not the recording's own tracks.csv.
+mkdir "$work/direct"
+"$build/bin/pointing-track" --source "recording:$sample/s01/take01" --out "$work/direct" 2> /dev/null
+cmp -s "$take/tracks.csv" "$work/direct/tracks.csv" || fail "rows differ from pointing-track's"
+cmp -s "$take/tracks.csv" "$sample/s01/take01/tracks.csv" && fail "rows are the recording's own tracks.csv"
+grep -q "x01/take01: 262 rows" "$work/log" || fail "no per-take line: $(cat "$work/log")"
+
+# Without a prefix the subject keeps its name.
+bash "$script" "$build" "$sample" "$work/plain" 2> /dev/null
+cmp -s "$work/plain/s01/take01/meta.yml" "$sample/s01/take01/meta.yml" || fail "meta.yml changed without a prefix"
+
+# Bad input: one line, exit code 2.
+mkdir "$work/empty"
+set +e
+bash "$script" "$build" "$work/empty" "$work/none" 2> "$work/err"
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "exit code $rc for a folder without scene.yml, expected 2"
+grep -q "scene.yml missing" "$work/err" || fail "message: $(cat "$work/err")"
+echo "ok"
