@@ -945,13 +945,13 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const bool by_still_hand =
         (l > 0 && raised_apart(kRight, kLeft)) || (r < 0 && raised_apart(kLeft, kRight));
     if (by_sides || by_still_hand) {
-      if (by_sides && (l < 0 || r > 0)) {
+      const bool swap = by_sides && (l < 0 || r > 0);
+      if (swap) {
         std::swap(m.parts[kLeft], m.parts[kRight]);
         ++summary_.identity_swaps;
       }
       spdlog::debug("frame {}: hands told apart again{}{}", input.frame,
-                    by_sides ? "" : " by the still hand",
-                    by_sides && (l < 0 || r > 0) ? " (swapped)" : "");
+                    by_sides ? "" : " by the still hand", swap ? " (swapped)" : "");
       m.hands_ambiguous = false;
     }
   }
