@@ -42,6 +42,14 @@ double Error(const PartState& part, const std::optional<Eigen::Vector3d>& truth)
   return (part.p_camera - *truth).norm();
 }
 
+/// POINTING_TEST_VERBOSE: one line per frame, each hand's status, error (m) and confidence.
+void PrintHands(int frame, const BodyState& state, const Pose& truth) {
+  std::printf("%d L %s %.3f (c %.2f) R %s %.3f (c %.2f)\n", frame,
+              ToString(state.left_hand.status).data(), Error(state.left_hand, truth.left_hand),
+              state.left_hand.confidence, ToString(state.right_hand.status).data(),
+              Error(state.right_hand, truth.right_hand), state.right_hand.confidence);
+}
+
 /// Paints a w x h metre box at depth c.z() centred on c into a Camera640 millimetre depth image.
 void PaintBox(cv::Mat* depth_mm, const Eigen::Vector3d& c, double w, double h) {
   const Eigen::Vector2d uv = Camera640().Project(c);
@@ -102,11 +110,7 @@ TEST_F(BodyTrackerTest, HandsCrossingInDepthKeepTheirSides) {
     both_observed += state.left_hand.observed() && state.right_hand.observed();
     if (e > worst) worst = e, worst_frame = i;
     if (std::getenv("POINTING_TEST_VERBOSE")) {
-      std::printf("%d L %s %.3f (c %.2f) R %s %.3f (c %.2f)\n", i,
-                  ToString(state.left_hand.status).data(),
-                  Error(state.left_hand, frame.truth.left_hand), state.left_hand.confidence,
-                  ToString(state.right_hand.status).data(),
-                  Error(state.right_hand, frame.truth.right_hand), state.right_hand.confidence);
+      PrintHands(i, state, frame.truth);
     }
   }
   EXPECT_LT(worst, 0.08) << "worst frame " << worst_frame;
@@ -140,10 +144,7 @@ AcrossTheBody PointAcrossTheBody(const FacePhoto& photo, const BodyTrackerOption
     const auto frame = MakeFrame(Camera640(), photo, pose, i + 1);
     const BodyState state = tracker.Process(Input(frame, i));
     if (verbose) {
-      std::printf("%d L %s %.3f R %s %.3f\n", i, ToString(state.left_hand.status).data(),
-                  Error(state.left_hand, frame.truth.left_hand),
-                  ToString(state.right_hand.status).data(),
-                  Error(state.right_hand, frame.truth.right_hand));
+      PrintHands(i, state, frame.truth);
     }
     if (i < kAcrossHoldFrom) continue;
     if (state.right_hand.observed()) {
@@ -201,10 +202,7 @@ TEST_F(BodyTrackerTest, StillHandOnTheOtherSideSwapsNothing) {
     wrong += state.right_hand.observed() && Error(state.right_hand, frame.truth.right_hand) > 0.1 &&
              (state.right_hand.p_camera - *frame.truth.left_hand).norm() < 0.1;
     if (std::getenv("POINTING_TEST_VERBOSE")) {
-      std::printf("%d L %s %.3f R %s %.3f\n", i, ToString(state.left_hand.status).data(),
-                  Error(state.left_hand, frame.truth.left_hand),
-                  ToString(state.right_hand.status).data(),
-                  Error(state.right_hand, frame.truth.right_hand));
+      PrintHands(i, state, frame.truth);
     }
   }
   ASSERT_GE(tracker.summary().ambiguities, 1) << "the scene no longer makes the hands ambiguous";
