@@ -3,6 +3,7 @@
 // in-process Fake interface (arv_enable_interface("Fake")).
 #include <arv.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -318,13 +319,19 @@ class AravisSource final : public SourceBase {
       }
       if (Clock::now() >= deadline) {
         SyncStats();
-        // One camera stalled while the other delivers: its partner's images pile up unpaired.
+        // One camera stalled while the other delivers. "Stalled" is judged on the last half of
+        // the wait, not on the images since the last pair: an image still buffered when the
+        // camera stopped, popped late and left without a partner, must not hide the stall.
         std::string stalled;
         const std::int64_t got_left = stats_.left_images - left_images_at_last_pair_;
         const std::int64_t got_right = stats_.right_images - right_images_at_last_pair_;
-        if (got_left == 0 && got_right > 0)
-          stalled = "; left camera " + cameras_[0]->id() + " stalled";
-        if (got_right == 0 && got_left > 0)
+        const auto quiet_since =
+            Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(0.5 * options_.timeout_s));
+        const bool left_quiet = last_image_at_[0] < quiet_since;
+        const bool right_quiet = last_image_at_[1] < quiet_since;
+        if (left_quiet && !right_quiet) stalled = "; left camera " + cameras_[0]->id() + " stalled";
+        if (right_quiet && !left_quiet)
           stalled = "; right camera " + cameras_[1]->id() + " stalled";
         return TimedOut("aravis: no complete frame within " + std::to_string(options_.timeout_s) +
                         " s from " + cameras_[0]->id() + "," + cameras_[1]->id() + " (left " +
@@ -346,6 +353,7 @@ class AravisSource final : public SourceBase {
         cv::Mat image;
         double t = 0;
         if (cameras_[i]->Pop(2000, &image, &t, &dropped_)) {
+          last_image_at_[i] = Clock::now();
           if (i == 0) {
             pairer_.PushLeft({std::move(image), t});
           } else {
@@ -378,6 +386,9 @@ class AravisSource final : public SourceBase {
   StreamPairer pairer_;
   std::int64_t dropped_ = 0;
   std::int64_t left_images_at_last_pair_ = 0, right_images_at_last_pair_ = 0;
+  // When each camera last delivered an image (steady clock; the start counts as one).
+  std::array<std::chrono::steady_clock::time_point, 2> last_image_at_{
+      std::chrono::steady_clock::now(), std::chrono::steady_clock::now()};
   double trigger_period_s_ = 1.0 / 30.0;
   bool triggered_ = false;
   std::chrono::steady_clock::time_point next_trigger_;
