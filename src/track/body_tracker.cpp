@@ -751,6 +751,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   ++m.frames_since_mask;
   if (!m.parts[kHead].tracked) {
     for (auto& p : m.parts) p.tracked = false;
+    m.steady_since_ambiguity.fill(false);  // dropped hands were not tracked on every frame
     full_detection();
   } else {
     // Tracking: predict and weigh every tracked part, then repulsion, estimates, similarity.

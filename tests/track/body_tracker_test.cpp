@@ -210,6 +210,51 @@ TEST_F(BodyTrackerTest, StillHandOnTheOtherSideSwapsNothing) {
   EXPECT_EQ(wrong, 0);
 }
 
+// A still hand counts only while it keeps its track: here the face is covered while the hands
+// are ambiguous, so full detection drops every part, and meanwhile the hands change places (the
+// left one rises in front of the face, the right one comes to rest where the left one was). The
+// resting hand found again by the left track's anchor is the right hand, so it settles nothing,
+// and no hand is reported as the other.
+TEST_F(BodyTrackerTest, AHandFoundAgainAfterTheFaceWasLostIsNotAStillHand) {
+  BodyTracker tracker(Camera640());
+  int wrong = 0, covered_frames = 0;
+  for (int i = 0; i < 45; ++i) {
+    Pose pose = Resting();
+    pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);
+    if (i >= 10 && i < 14) {
+      const double s = (i - 9) / 4.0;
+      pose.right_hand = Eigen::Vector3d(-0.28 + 0.31 * s, 0.30 - 0.02 * s, 2.35 - 0.05 * s);
+    } else if (i >= 14) {
+      pose.right_hand.reset();  // lost beside the left hand: ambiguous
+    }
+    const bool covered = i >= 16 && i < 26;
+    if (i >= 18) {
+      pose.left_hand = Eigen::Vector3d(-0.20, -0.18, 2.15);
+      pose.right_hand = Eigen::Vector3d(0.30, 0.30, 2.42);
+    }
+    auto frame = MakeFrame(Camera640(), photo_, pose, i + 1);
+    if (covered) {  // a flat patch over the face in both views: no face, no depth there
+      const Eigen::Vector2d uv = Camera640().Project(pose.head);
+      const cv::Rect face(static_cast<int>(uv.x()) - 60, static_cast<int>(uv.y()) - 70, 120, 140);
+      frame.left(face).setTo(cv::Scalar(90, 90, 90));
+      frame.right(face - cv::Point(29, 0)).setTo(cv::Scalar(90, 90, 90));  // 800 * 0.09 / 2.5
+    }
+    const BodyState state = tracker.Process(Input(frame, i));
+    covered_frames += covered && !state.head.observed();
+    const auto near = [](const PartState& part, const std::optional<Eigen::Vector3d>& p) {
+      return part.observed() && p && (part.p_camera - *p).norm() < 0.1;
+    };
+    wrong += near(state.left_hand, frame.truth.right_hand);
+    wrong += near(state.right_hand, frame.truth.left_hand);
+    if (std::getenv("POINTING_TEST_VERBOSE")) {
+      PrintHands(i, state, frame.truth);
+    }
+  }
+  ASSERT_GE(tracker.summary().ambiguities, 1) << "the scene no longer makes the hands ambiguous";
+  ASSERT_GE(covered_frames, 3) << "the face was not lost under the patch";
+  EXPECT_EQ(wrong, 0);
+}
+
 TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
   BodyTracker tracker(Camera640());
   int returned_at = -1, recovered_at = -1;
