@@ -23,6 +23,11 @@ endif()
 if(POINTING_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized misfires on instrumented copies of std::optional<Eigen::...>
+  # and on libstdc++'s <regex> states (GCC bug 80635); the Release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # Source directory, so that tests and tools find data/ and models/ without being told.
