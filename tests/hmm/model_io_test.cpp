@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -12,6 +10,7 @@
 
 #include "common/atomic_file.h"
 #include "common/check.h"
+#include "support/scratch_dir.h"
 #include "test_models.h"
 
 namespace pointing::hmm {
@@ -43,13 +42,7 @@ std::string WhereLoadFails(Load load, const fs::path& path) {
 
 class ModelIo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hmm_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { dir_ = scratch_.path(); }
 
   // Writes `text` to a file and expects LoadHmm to throw a FileError naming `key`.
   void ExpectHmmError(const std::string& text, const std::string& key) {
@@ -68,6 +61,7 @@ class ModelIo : public ::testing::Test {
     }
   }
 
+  const pointing::testing::ScratchDir scratch_;  // per process and test, gone with the fixture
   fs::path dir_;
 };
 

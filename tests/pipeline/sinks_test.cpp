@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "common/check.h"
+#include "support/scratch_dir.h"
 
 namespace pointing::pipeline {
 namespace {
@@ -92,8 +93,8 @@ TEST(OpenSink, MalformedUdpUrisThrow) {
 }
 
 TEST(FileSink, WritesJsonLines) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("pointing_events_" + std::to_string(::getpid()) + ".jsonl");
+  const testing::ScratchDir dir;
+  const auto path = dir / "events.jsonl";
   {
     auto sink = OpenSink(path.string());
     for (int n = 0; n < 5; ++n) EXPECT_TRUE(sink->Write(MakeEvent(n)));
@@ -104,7 +105,6 @@ TEST(FileSink, WritesJsonLines) {
   int n = 0;
   while (std::getline(in, line)) EXPECT_EQ(nlohmann::json::parse(line), MakeEvent(n++));
   EXPECT_EQ(n, 5);
-  std::filesystem::remove(path);
 }
 
 TEST(FileSink, UnwritablePathIsAFileError) {

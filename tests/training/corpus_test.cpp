@@ -1,6 +1,5 @@
 // Trains on the simulator's corpus and checks the cascade on subjects it did not see.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -10,6 +9,7 @@
 
 #include "dataset/io.h"
 #include "sim/simulator.h"
+#include "support/scratch_dir.h"
 #include "training/training.h"
 
 namespace pointing::training {
@@ -24,7 +24,8 @@ double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 class Corpus : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::temp_directory_path() / ("hmm_corpus_" + std::to_string(::getpid())));
+    root_ =
+        new pointing::testing::ScratchDir("Corpus");  // the suite's: <temp>/pointing_<pid>/no_test
     // fps10: the default corpus (training, direction). common10 / common30: the same people
     // with their tracker noise drawn on a 30 Hz grid, so the two rates share it (frame rate test).
     struct CorpusSpec {
@@ -49,20 +50,19 @@ class Corpus : public ::testing::Test {
     models_ = new Models(Train(*data10_, t, &summary));
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*root_);
     delete models_;
     delete common30_;
     delete common10_;
     delete data10_;
     delete root_;
   }
-  static fs::path* root_;
+  static pointing::testing::ScratchDir* root_;
   static dataset::Dataset* data10_;
   static dataset::Dataset* common10_;
   static dataset::Dataset* common30_;
   static Models* models_;
 };
-fs::path* Corpus::root_ = nullptr;
+pointing::testing::ScratchDir* Corpus::root_ = nullptr;
 dataset::Dataset* Corpus::data10_ = nullptr;
 dataset::Dataset* Corpus::common10_ = nullptr;
 dataset::Dataset* Corpus::common30_ = nullptr;
