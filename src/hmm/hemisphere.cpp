@@ -96,24 +96,25 @@ Eigen::MatrixXd NeighbourGaussian(const HemisphereGrid& grid, const HemisphereOp
 
 }  // namespace
 
-bool HemisphereOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* msg) {
-    if (why) *why = msg;
+bool HemisphereOptions::IsValid(std::string* why, std::string* field) const {
+  auto fail = [&](const char* name, const char* rule) {
+    if (why) *why = std::string(name) + " must be " + rule;
+    if (field) *field = name;
     return false;
   };
-  if (!(transition_sigma_deg > 0)) return fail("transition_sigma_deg must be > 0");
-  if (!(transition_cutoff_deg >= 0)) return fail("transition_cutoff_deg must be >= 0");
+  if (!(transition_sigma_deg > 0)) return fail("transition_sigma_deg", "> 0");
+  if (!(transition_cutoff_deg >= 0)) return fail("transition_cutoff_deg", ">= 0");
   if (!(jump_probability >= 0 && jump_probability < 1))
-    return fail("jump_probability must be in [0, 1)");
-  if (components < 1) return fail("components must be >= 1");
-  if (!(covariance_floor > 0)) return fail("covariance_floor must be > 0");
-  if (min_samples_per_state < 0) return fail("min_samples_per_state must be >= 0");
-  if (!(prior_sigma > 0)) return fail("prior_sigma must be > 0");
-  if (!(small_gesture_radius > 0)) return fail("small_gesture_radius must be > 0");
-  if (em_max_iterations < 0) return fail("em_max_iterations must be >= 0");
-  if (!(em_tolerance >= 0)) return fail("em_tolerance must be >= 0");
+    return fail("jump_probability", "in [0, 1)");
+  if (components < 1) return fail("components", ">= 1");
+  if (!(covariance_floor > 0)) return fail("covariance_floor", "> 0");
+  if (min_samples_per_state < 0) return fail("min_samples_per_state", ">= 0");
+  if (!(prior_sigma > 0)) return fail("prior_sigma", "> 0");
+  if (!(small_gesture_radius > 0)) return fail("small_gesture_radius", "> 0");
+  if (em_max_iterations < 0) return fail("em_max_iterations", ">= 0");
+  if (!(em_tolerance >= 0)) return fail("em_tolerance", ">= 0");
   if (!(direction_radius >= 0.5 && direction_radius <= 100))
-    return fail("direction_radius must be in [0.5, 100] arm lengths");
+    return fail("direction_radius", "in [0.5, 100] arm lengths");
   return true;
 }
 

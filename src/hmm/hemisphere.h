@@ -84,8 +84,9 @@ struct HemisphereOptions {
   /// step at one arm length spans up to ~1.7x its angle; a larger sphere shrinks that parallax.
   double direction_radius = 1.0;
 
-  /// false with a message naming the first bad field (e.g. "jump_probability must be in [0, 1)").
-  bool IsValid(std::string* why = nullptr) const;
+  /// false with a message naming the first bad field (e.g. "jump_probability must be in [0, 1)")
+  /// and, in `field`, that field's name.
+  bool IsValid(std::string* why = nullptr, std::string* field = nullptr) const;
 };
 
 /// One labelled training sample: an observation in the arm frame and the state of its direction.

@@ -315,8 +315,6 @@ HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
       r.Double(r.Get(on, "transition_cutoff_deg", "options"), "options.transition_cutoff_deg");
   o.jump_probability =
       r.Double(r.Get(on, "jump_probability", "options"), "options.jump_probability");
-  if (!(o.jump_probability >= 0 && o.jump_probability < 1))
-    r.Fail("options.jump_probability", "expected a probability in [0, 1)");
   o.components = r.Int(r.Get(on, "components", "options"), "options.components");
   o.covariance_floor =
       r.Double(r.Get(on, "covariance_floor", "options"), "options.covariance_floor");
@@ -328,15 +326,10 @@ HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
   if (on["direction_radius"]) {
     o.direction_radius =
         r.Double(r.Get(on, "direction_radius", "options"), "options.direction_radius");
-    if (!(o.direction_radius >= 0.5 && o.direction_radius <= 100))
-      r.Fail("options.direction_radius", "expected 0.5 to 100 arm lengths");
   }
-  if (!(o.transition_sigma_deg > 0)) r.Fail("options.transition_sigma_deg", "expected > 0");
-  if (!(o.transition_cutoff_deg >= 0)) r.Fail("options.transition_cutoff_deg", "expected >= 0");
-  if (o.components < 1) r.Fail("options.components", "expected >= 1");
-  // The rest (covariance_floor, prior_sigma, ...) as the model checks them, so a bad value is a
-  // FileError here and not the model's std::invalid_argument.
-  if (std::string why; !o.IsValid(&why)) r.Fail("options", why);
+  // Checked as the model checks them, so a bad value is a FileError naming its key here and not
+  // the model's std::invalid_argument.
+  if (std::string why, field; !o.IsValid(&why, &field)) r.Fail("options." + field, why);
   const HemisphereGrid grid;
   const YAML::Node states = r.Get(root, "states", "");
   if (!states.IsSequence() || static_cast<int>(states.size()) != grid.size())

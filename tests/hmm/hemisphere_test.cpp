@@ -92,6 +92,11 @@ TEST(HemisphereOptions, IsValidNamesTheFirstBadField) {
             "prior_sigma must be > 0");
   EXPECT_EQ(why([](HemisphereOptions& o) { o.direction_radius = 0.4; }),
             "direction_radius must be in [0.5, 100] arm lengths");
+  HemisphereOptions o;
+  o.covariance_floor = 0;
+  std::string field;
+  EXPECT_FALSE(o.IsValid(nullptr, &field));
+  EXPECT_EQ(field, "covariance_floor");
   // The model refuses what IsValid refuses.
   HemisphereOptions bad;
   bad.covariance_floor = 0;

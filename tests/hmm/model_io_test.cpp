@@ -181,17 +181,20 @@ TEST_F(ModelIo, HemisphereDirectionRadius) {
   EXPECT_THROW(HemisphereModel::Prior(o), std::invalid_argument);
 }
 
-// Options the loader has no key-level check for are still checked as the model checks them, so
-// a bad one is a FileError, not the model's std::invalid_argument (the fuzzers' contract).
-TEST_F(ModelIo, HemisphereOptionsTheModelRefusesAreFileErrors) {
+// The options are checked as the model checks them (HemisphereOptions::IsValid), so a bad one is
+// a FileError naming its key, not the model's std::invalid_argument (the fuzzers' contract).
+TEST_F(ModelIo, HemisphereOptionsTheModelRefusesAreFileErrorsNamingTheKey) {
   const fs::path p = dir_ / kHemisphereFile;
   SaveHemisphereModel(p, HemisphereModel::Prior());
-  for (const char* key : {"prior_sigma", "covariance_floor", "small_gesture_radius"}) {
-    const std::string text = std::regex_replace(
-        ReadTextFile(p), std::regex(std::string(key) + ": [0-9.e-]+"), std::string(key) + ": 0");
+  for (const char* key : {"prior_sigma", "covariance_floor", "small_gesture_radius",
+                          "transition_sigma_deg", "jump_probability", "components"}) {
+    const std::string bad = std::string(key) == "jump_probability" ? "1" : "0";
+    const std::string text =
+        std::regex_replace(ReadTextFile(p), std::regex(std::string(key) + ": [0-9.e-]+"),
+                           std::string(key) + ": " + bad);
     ASSERT_NE(text, ReadTextFile(p)) << key;
     WriteFileAtomically(dir_ / "bad.yml", text);
-    EXPECT_EQ(WhereLoadFails(LoadHemisphereModel, dir_ / "bad.yml"), "options") << key;
+    EXPECT_EQ(WhereLoadFails(LoadHemisphereModel, dir_ / "bad.yml"), std::string("options.") + key);
   }
 }
 
