@@ -48,7 +48,8 @@ bool Fit(const std::vector<Eigen::Vector2d>& xz, const std::vector<char>& keep, 
   return true;
 }
 
-// Reorders *v.
+// Reorders *v: in place, so the per-frame fit allocates nothing (pointing::Median takes a copy);
+// the upper middle value for an even count.
 double Median(std::vector<double>* v) {
   const auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
   std::nth_element(v->begin(), mid, v->end());
