@@ -98,16 +98,33 @@ std::optional<FaceDetection> FaceDetector::Detect(const cv::Mat& gray, const Per
     return detection;
   }
   // N = 0: the upper-most part of the region, centred on the top rows of its mask.
+  cv::Rect columns(0, 0, person.mask.cols, person.mask.rows);
+  if (options_.fallback_column_half_width_m > 0.0) {
+    // The median column of the mask's pixels (the trunk), +- the half width.
+    cv::reduce(person.mask, column_counts_, 0, cv::REDUCE_SUM, CV_32S);
+    const int* counts = column_counts_.ptr<int>(0);
+    long long total = 0;
+    for (int c = 0; c < column_counts_.cols; ++c) total += counts[c];
+    if (total > 0) {
+      long long seen = 0;
+      int median = 0;
+      while (median < column_counts_.cols - 1 && (seen += counts[median]) * 2 < total) ++median;
+      const int half = std::max(1, static_cast<int>(camera.Pixels(
+                                       options_.fallback_column_half_width_m, person.depth_m)));
+      columns = cv::Rect(median - half, 0, 2 * half + 1, person.mask.rows) & columns;
+    }
+  }
+  const cv::Mat searched = person.mask(columns);
   int top = -1;
-  for (int r = 0; r < person.mask.rows && top < 0; ++r) {
-    if (cv::countNonZero(person.mask.row(r)) > 0) top = r;
+  for (int r = 0; r < searched.rows && top < 0; ++r) {
+    if (cv::countNonZero(searched.row(r)) > 0) top = r;
   }
   if (top < 0) return std::nullopt;
   const int face_h =
       static_cast<int>(camera.Pixels(options_.fallback_face_height_m, person.depth_m));
-  const int band = std::min(person.mask.rows - top, std::max(1, face_h));
-  const cv::Moments m = cv::moments(person.mask(cv::Rect(0, top, person.mask.cols, band)), true);
-  const double centre_x = m.m00 > 0 ? m.m10 / m.m00 : person.mask.cols / 2.0;
+  const int band = std::min(searched.rows - top, std::max(1, face_h));
+  const cv::Moments m = cv::moments(searched(cv::Rect(0, top, searched.cols, band)), true);
+  const double centre_x = columns.x + (m.m00 > 0 ? m.m10 / m.m00 : searched.cols / 2.0);
   const double centre_y = top + camera.Pixels(options_.fallback_top_to_centre_m, person.depth_m);
   const int w = static_cast<int>(std::lround(face_px));
   detection.box =

@@ -40,6 +40,10 @@ struct FaceDetectorOptions {
   /// fallback_top_to_centre_m below the region's top (head top to face centre ~0.11 m).
   double fallback_face_height_m = 0.20;
   double fallback_top_to_centre_m = 0.11;
+  /// ... searched only in the columns within this distance of the region's median column (the
+  /// trunk, which holds most of the mask's pixels), so that a hand raised above the head is not
+  /// taken for it; metres at the region's depth. 0 = the whole width (Algorithm 1 as printed).
+  double fallback_column_half_width_m = 0.0;
 };
 
 enum class FaceSource {
@@ -76,6 +80,7 @@ class FaceDetector {
   std::string path_;
   cv::CascadeClassifier cascade_;
   cv::Mat scaled_;
+  cv::Mat column_counts_;  ///< mask pixels per column, the fallback's
   std::vector<cv::Rect> found_;
 };
 

@@ -66,7 +66,8 @@ std::span<const Field<detect::FaceDetectorOptions>> FieldsOf(const detect::FaceD
                                     POINTING_FIELD(S, upper_fraction),
                                     POINTING_FIELD(S, min_face_px),
                                     POINTING_FIELD(S, fallback_face_height_m),
-                                    POINTING_FIELD(S, fallback_top_to_centre_m)};
+                                    POINTING_FIELD(S, fallback_top_to_centre_m),
+                                    POINTING_FIELD(S, fallback_column_half_width_m)};
   return fields;
 }
 

@@ -82,6 +82,34 @@ TEST(FaceDetector, AlgorithmOneNoFaceTakesUpperMostPart) {
   EXPECT_NEAR(face->box.y + face->box.height / 2.0, 100 + 800 * 0.11 / 2.5, 3);
 }
 
+// A forearm raised above the head beside it is the region's upper-most part: Algorithm 1 as
+// printed puts the face on the hand; searched near the trunk's column the head is found.
+TEST(FaceDetector, FallbackNearTheTrunkIsNotARaisedHand) {
+  const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
+  const StereoCamera camera{800.0, 319.5, 239.5, 0.09, 640, 480};
+  // At 2.5 m, 320 px per metre: head columns 300..340 from row 100, shoulders and trunk (columns
+  // 250..390) from row 160, a raised forearm (columns 400..425) from row 40 down to the
+  // shoulder's height, joined to the trunk there.
+  PersonRegion person = RegionAround(cv::Rect(250, 40, 176, 440), 2.5);
+  person.mask.setTo(0);
+  person.mask(cv::Rect(50, 60, 40, 60)).setTo(255);    // head
+  person.mask(cv::Rect(0, 120, 140, 320)).setTo(255);  // trunk
+  person.mask(cv::Rect(150, 0, 26, 140)).setTo(255);   // forearm and hand
+  person.mask(cv::Rect(140, 120, 10, 20)).setTo(255);  // the arm joining the shoulder
+
+  const auto literal = FaceDetector().Detect(blank, person, camera);
+  ASSERT_TRUE(literal.has_value());
+  EXPECT_GT(literal->box.x + literal->box.width / 2.0, 390);  // on the raised hand
+
+  FaceDetectorOptions options;
+  options.fallback_column_half_width_m = 0.12;
+  const auto face = FaceDetector(options).Detect(blank, person, camera);
+  ASSERT_TRUE(face.has_value());
+  EXPECT_EQ(face->source, FaceSource::kUpperMostPart);
+  EXPECT_NEAR(face->box.x + face->box.width / 2.0, 320, 3);
+  EXPECT_NEAR(face->box.y + face->box.height / 2.0, 100 + 800 * 0.11 / 2.5, 3);
+}
+
 TEST(FaceDetector, AlgorithmOneSeveralFacesTakesUpperMost) {
   FaceDetector detector;
   const cv::Mat gray = AstronautGray();
