@@ -10,3 +10,8 @@ add_test(NAME TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
                      PROPERTIES TIMEOUT 120)
+# src/pipeline/tools/evaluate-rendered.sh (bash + rendered_table.py) on the shipped sample.
+add_test(NAME EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_rendered_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds PROPERTIES TIMEOUT 180)

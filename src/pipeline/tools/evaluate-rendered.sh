@@ -6,7 +6,8 @@
 # The rows are the ones the robot fed its cascade, so the default estimator's gesture scores are the
 # robot's own events.
 #
-#   src/pipeline/tools/evaluate-rendered.sh BUILD_DIR DATASET OUT_DIR [pointing-robot options...]
+#   src/pipeline/tools/evaluate-rendered.sh BUILD_DIR DATASET OUT_DIR [--seeds N,M,...]
+#                                           [pointing-robot options...]
 #
 # e.g. build-sim/bin/pointing-sim --subjects 12 --seed 1 --render --no-markers --takes 1 --out /tmp/r320
 #      src/pipeline/tools/evaluate-rendered.sh build-dir /tmp/r320 /tmp/r320-eval
@@ -14,13 +15,40 @@
 # OUT_DIR/frames.json (per-estimator frame scores), OUT_DIR/gestures_<estimator>.json and prints a
 # Markdown table on stdout. A `--models DIR` among the pointing-robot options is given to
 # pointing-recognize too, so both score the same models.
+# --seeds 1,2,3,4: the tracker's particle filters are chaotic, so one seed says little about a
+# change; the whole run is repeated per tracker seed (pointing-robot --seed) into
+# OUT_DIR/seed_<N>/ and the table gives each figure's mean over the seeds with its range.
 set -euo pipefail
-if [ $# -lt 3 ]; then
-  echo "usage: $0 BUILD_DIR DATASET OUT_DIR [pointing-robot options...]" >&2
+usage() {
+  echo "usage: $0 BUILD_DIR DATASET OUT_DIR [--seeds N,M,...] [pointing-robot options...]" >&2
   exit 2
-fi
+}
+[ $# -ge 3 ] || usage
 build=$1 data=$2 out=$3
 shift 3
+estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior"
+script=$(dirname "$0")/$(basename "$0")
+if [ "${1:-}" = "--seeds" ]; then
+  [ $# -ge 2 ] && [[ $2 =~ ^[0-9]+(,[0-9]+)*$ ]] || {
+    echo "$0: --seeds takes a comma-separated list of tracker seeds, e.g. 1,2,3,4" >&2
+    exit 2
+  }
+  IFS=, read -r -a seeds <<< "$2"
+  shift 2
+  for a in "$@"; do
+    case $a in
+      --seed | --seed=* | --seeds) echo "$0: --seeds and --seed exclude each other" >&2; exit 2 ;;
+    esac
+  done
+  dirs=()
+  for s in "${seeds[@]}"; do
+    mkdir -p "$out/seed_$s"
+    bash "$script" "$build" "$data" "$out/seed_$s" --seed "$s" "$@" > "$out/seed_$s/table.md"
+    dirs+=("$out/seed_$s")
+  done
+  /usr/bin/python3 "$(dirname "$0")/rendered_table.py" "${dirs[@]}" -- $estimators
+  exit 0
+fi
 models=()
 args=("$@")
 for ((i = 0; i < ${#args[@]}; i++)); do
@@ -52,32 +80,9 @@ done
 [ $takes -gt 0 ] || { echo "$0: no rendered labelled take under $data" >&2; exit 2; }
 
 "$recognize" --data "$out" "${models[@]}" --phases cascade --evaluate "$out/frames.json" --events /dev/null 2> /dev/null
-estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior"
 for e in $estimators; do
   "$recognize" --data "$out" "${models[@]}" --phases cascade --estimator "$e" --evaluate "$out/gestures_$e.json" \
     --events /dev/null 2> /dev/null
 done
 
-/usr/bin/python3 - "$out" $estimators <<'EOF'
-import json, sys
-out, names = sys.argv[1], sys.argv[2:]
-frames = json.load(open(f"{out}/frames.json"))
-def f(x, fmt):
-    return "-" if x is None else fmt.format(x)
-print(f"{frames['takes']} takes, {frames['frames']} frames, phases from the {frames['provider']}\n")
-print("| estimator | TSR (frames) | guidance error, m (mean / median, n) | cursor error, cm (mean, n) "
-      "| direction error large / small, deg | selections right / wrong / spurious (gestures) "
-      "| guidance <= 0.5 m (gestures) | cursor on the screen (gestures) |")
-print("|---|---|---|---|---|---|---|---|")
-for name in names:
-    s = frames["estimators"][name]
-    g = json.load(open(f"{out}/gestures_{name}.json"))["gestures"]
-    ge, ce, de = s["guidance_error_m"], s["cursor_error_cm"], s["direction_error_deg"]
-    print(f"| `{name}` | {f(s['target_selection_rate'], '{:.3f}')} ({s['target_frames']}) "
-          f"| {f(ge['mean'], '{:.2f}')} / {f(ge['median'], '{:.2f}')}, {ge['n']} "
-          f"| {f(ce['mean'], '{:.1f}')}, {ce['n']} "
-          f"| {f(de.get('large', {}).get('mean'), '{:.1f}')} / {f(de.get('small', {}).get('mean'), '{:.1f}')} "
-          f"| {f(g['selection_correct_rate'], '{:.2f}')} of {g['selection_gestures']} / {g['selection_wrong']} / {g['spurious_selections']} "
-          f"| {f(g['guidance_ok_rate'], '{:.2f}')} of {g['guidance_gestures']} "
-          f"| {f(g['cursor_ok_rate'], '{:.2f}')} of {g['cursor_gestures']} |")
-EOF
+/usr/bin/python3 "$(dirname "$0")/rendered_table.py" "$out" -- $estimators
