@@ -10,8 +10,11 @@ add_test(NAME TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
                      PROPERTIES TIMEOUT 120)
-# src/pipeline/tools/evaluate-rendered.sh (bash + rendered_table.py) on the shipped sample.
+# src/pipeline/tools/evaluate-rendered.sh (bash + rendered_table.py) on the shipped sample: 3 runs
+# of pointing-robot and 21 of pointing-recognize, whose code the sanitizer job covers in their own
+# tests, so `slow` keeps this script test out of it.
 add_test(NAME EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_rendered_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds PROPERTIES TIMEOUT 180)
+set_tests_properties(EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds PROPERTIES TIMEOUT 180
+                                                                                  LABELS slow)
