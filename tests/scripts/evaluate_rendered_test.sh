@@ -37,7 +37,7 @@ for got, want in zip(map(float, m.groups()), (sum(small) / 2, min(small), max(sm
 PY
 
 # Bad input: one line, exit code 2.
-for bad in "--seeds x" "--seeds 1,2 --seed 3" "--seeds"; do
+for bad in "--seeds x" "--seeds 1,2 --seed 3" "--seeds" "--seed 3 --seeds 1,2"; do
   set +e
   # shellcheck disable=SC2086
   bash "$script" "$build" "$sample" "$work/bad" $bad > /dev/null 2> "$work/err"

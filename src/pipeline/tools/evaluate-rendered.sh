@@ -27,7 +27,6 @@ usage() {
 build=$1 data=$2 out=$3
 shift 3
 estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior"
-script=$(dirname "$0")/$(basename "$0")
 if [ "${1:-}" = "--seeds" ]; then
   [ $# -ge 2 ] && [[ $2 =~ ^[0-9]+(,[0-9]+)*$ ]] || {
     echo "$0: --seeds takes a comma-separated list of tracker seeds, e.g. 1,2,3,4" >&2
@@ -43,12 +42,15 @@ if [ "${1:-}" = "--seeds" ]; then
   dirs=()
   for s in "${seeds[@]}"; do
     mkdir -p "$out/seed_$s"
-    bash "$script" "$build" "$data" "$out/seed_$s" --seed "$s" "$@" > "$out/seed_$s/table.md"
+    bash "$0" "$build" "$data" "$out/seed_$s" --seed "$s" "$@" > "$out/seed_$s/table.md"
     dirs+=("$out/seed_$s")
   done
   /usr/bin/python3 "$(dirname "$0")/rendered_table.py" "${dirs[@]}" -- $estimators
   exit 0
 fi
+for a in "$@"; do
+  [ "$a" != "--seeds" ] || { echo "$0: --seeds must come right after OUT_DIR" >&2; exit 2; }
+done
 models=()
 args=("$@")
 for ((i = 0; i < ${#args[@]}; i++)); do
