@@ -103,10 +103,9 @@ std::optional<FaceDetection> FaceDetector::Detect(const cv::Mat& gray, const Per
     // The median column of the mask's pixels (the trunk), +- the half width.
     cv::reduce(person.mask, column_counts_, 0, cv::REDUCE_SUM, CV_32S);
     const int* counts = column_counts_.ptr<int>(0);
-    long long total = 0;
-    for (int c = 0; c < column_counts_.cols; ++c) total += counts[c];
+    const double total = cv::sum(column_counts_)[0];
     if (total > 0) {
-      long long seen = 0;
+      double seen = 0;
       int median = 0;
       while (median < column_counts_.cols - 1 && (seen += counts[median]) * 2 < total) ++median;
       const int half = std::max(1, static_cast<int>(camera.Pixels(

@@ -27,6 +27,9 @@ usage() {
 build=$1 data=$2 out=$3
 shift 3
 estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior"
+for a in "${@:2}"; do
+  [ "$a" != "--seeds" ] || { echo "$0: --seeds must come once, right after OUT_DIR" >&2; exit 2; }
+done
 if [ "${1:-}" = "--seeds" ]; then
   [ $# -ge 2 ] && [[ $2 =~ ^[0-9]+(,[0-9]+)*$ ]] || {
     echo "$0: --seeds takes a comma-separated list of tracker seeds, e.g. 1,2,3,4" >&2
@@ -36,7 +39,7 @@ if [ "${1:-}" = "--seeds" ]; then
   shift 2
   for a in "$@"; do
     case $a in
-      --seed | --seed=* | --seeds) echo "$0: --seeds and --seed exclude each other" >&2; exit 2 ;;
+      --seed | --seed=*) echo "$0: --seeds and --seed exclude each other" >&2; exit 2 ;;
     esac
   done
   dirs=()
@@ -48,9 +51,6 @@ if [ "${1:-}" = "--seeds" ]; then
   /usr/bin/python3 "$(dirname "$0")/rendered_table.py" "${dirs[@]}" -- $estimators
   exit 0
 fi
-for a in "$@"; do
-  [ "$a" != "--seeds" ] || { echo "$0: --seeds must come right after OUT_DIR" >&2; exit 2; }
-done
 models=()
 args=("$@")
 for ((i = 0; i < ${#args[@]}; i++)); do

@@ -57,11 +57,10 @@ def main(argv):
         def c(values, fmt):
             return cell(values, fmt, spread)
 
-        n_fmt = "{:.0f}" if spread else "{}"
         print(f"| `{name}` | {c([x['target_selection_rate'] for x in s], '{:.3f}')} ({s[0]['target_frames']}) "
               f"| {c([x['mean'] for x in ge], '{:.2f}')} / {c([x['median'] for x in ge], '{:.2f}')}, "
-              f"{c([x['n'] for x in ge], n_fmt)} "
-              f"| {c([x['mean'] for x in ce], '{:.1f}')}, {c([x['n'] for x in ce], n_fmt)} "
+              f"{c([x['n'] for x in ge], '{:.0f}')} "
+              f"| {c([x['mean'] for x in ce], '{:.1f}')}, {c([x['n'] for x in ce], '{:.0f}')} "
               f"| {c([x.get('large', {}).get('mean') for x in de], '{:.1f}')} / "
               f"{c([x.get('small', {}).get('mean') for x in de], '{:.1f}')} "
               f"| {c([x['selection_correct_rate'] for x in g], '{:.2f}')} of {g[0]['selection_gestures']} / "
