@@ -25,6 +25,15 @@ RecognizerOptions OnboardRecognizerOptions() {
   return options;
 }
 
+dataset::TrackRow RowForRecognizer(const dataset::TrackRow& row, const RecognizerOptions& options) {
+  dataset::TrackRow out = row;
+  if (!options.shoulder_columns) {
+    out.left_shoulder.reset();
+    out.right_shoulder.reset();
+  }
+  return out;
+}
+
 bool RecognizerOptions::IsValid(std::string* why) const {
   auto known = [](const std::string& name) {
     for (auto n : direction::EstimatorNames())
@@ -92,7 +101,8 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
 
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row) {
   POINTING_CHECK(provider_ != nullptr, "Recognizer::Process(row): no phase provider");
-  return Process(row, provider_->Step(row));
+  const dataset::TrackRow seen = RowForRecognizer(row, options_);
+  return Process(seen, provider_->Step(seen));
 }
 
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
@@ -101,7 +111,8 @@ const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
   out.frame = row.frame;
   out.time_s = row.time_s;
   out.estimate = estimate;
-  const direction::DirectionInput in = MakeDirectionInput(row, estimate, options_.estimators);
+  const direction::DirectionInput in =
+      MakeDirectionInput(RowForRecognizer(row, options_), estimate, options_.estimators);
   out.pointing_hand = in.pointing_hand;
 
   out.estimator_used.clear();

@@ -56,6 +56,10 @@ class LabelPhaseProvider final : public PhaseProvider {
 
 struct RecognizerOptions;
 
+/// `row` as the recognizer and its provider see it: without its shoulder columns unless
+/// `options.shoulder_columns`.
+dataset::TrackRow RowForRecognizer(const dataset::TrackRow& row, const RecognizerOptions& options);
+
 /// The estimators' input for one frame, the one rule of the recognizer and of pointing-eval (which
 /// gets its estimate from ToPhaseEstimate): the row's parts; the provider's pointing hand, else
 /// the most extended one; its mapped hands, arm length and filtered head as given (also on frames
@@ -73,6 +77,13 @@ struct RecognizerOptions {
   std::string estimator = "hmm_posterior";
   /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
   std::string fallback_estimator = "head_hand";
+  /// Use the rows' shoulder columns (the image tracker's face-placed shoulders, a skeleton's
+  /// joints) for the cascade and the estimators. Off by default: the shipped models were trained
+  /// on rows without shoulders, whose shoulders the cascade places from the head (hmm/body.h,
+  /// 0.10 H below it); fed the tracker's (0.24 m below the face) instead, the robot recognised
+  /// 3.6 points fewer frames' phases on the 12 rendered takes (docs/direction.md, nineteenth
+  /// session). On for models trained on rows with shoulders (`pointing-sim --joints`).
+  bool shoulder_columns = false;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;
   EventGeneratorOptions events;
@@ -118,7 +129,9 @@ class Recognizer {
   /// state a frame allocates nothing (docs/performance.md).
   /// @throws std::invalid_argument without a provider.
   const RecognizedFrame& Process(const dataset::TrackRow& row);
-  /// The same with the provider's output given (e.g. computed once for several recognizers).
+  /// The same with the provider's output given (e.g. computed once for several recognizers), which
+  /// must come from RowForRecognizer(row, options): this call drops the shoulders too, the
+  /// provider does not.
   const RecognizedFrame& Process(const dataset::TrackRow& row, const PhaseEstimate& estimate);
 
   /// X_robot_camera when the scene has a camera_pose.

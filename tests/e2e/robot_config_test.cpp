@@ -42,7 +42,7 @@ class RobotConfig : public ::testing::Test {
     return s.str();
   }
 
-  // Gesture 2's guidance is at frame 128; 160 frames hold the first two gestures.
+  // 160 frames hold the first two gestures and a guidance (frame 94 at seed 1).
   static constexpr int kFrames = 160;
   testing::ScratchDir dir_;
 };
@@ -57,10 +57,12 @@ TEST_F(RobotConfig, PrintedConfigRunsLikeNoConfig) {
   const std::string plain = Read(Path("plain.jsonl"));
   EXPECT_NE(plain.find("\"guidance\""), std::string::npos);
   EXPECT_EQ(Read(Path("configured.jsonl")), plain);
-  // A changed tracker key reaches the tracker: the trunk turn changes the events.
-  Write("torso.yml", "tracker:\n  torso: {enabled: true}\n");
-  ASSERT_EQ(Run("--config " + Path("torso.yml").string(), Path("torso.jsonl")), 0);
-  EXPECT_NE(Read(Path("torso.jsonl")), plain);
+  // A changed tracker key reaches the tracker: another seed of its particle filters changes the
+  // events. (The trunk turn no longer does: it turns only the shoulders, which the recognizer
+  // drops by default, RecognizerOptions::shoulder_columns.)
+  Write("seed.yml", "tracker:\n  seed: 2\n");
+  ASSERT_EQ(Run("--config " + Path("seed.yml").string(), Path("seed.jsonl")), 0);
+  EXPECT_NE(Read(Path("seed.jsonl")), plain);
 }
 
 TEST_F(RobotConfig, TrackerFloorComesFromTheSceneUnlessConfigured) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # src/pipeline/tools/evaluate-rendered.sh on the shipped sample: one run writes the scores and a
 # row per estimator; --seeds repeats the run per tracker seed (each seed's run is the single run
-# with --seed N) and its table gives the mean of the seeds; bad --seeds are refused with exit 2.
+# with --seed N) and its table gives the mean of the seeds; a --config reaches the scoring as well
+# as the robot; bad --seeds are refused with exit 2.
 #   evaluate_rendered_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1 src=$2
@@ -35,6 +36,14 @@ assert m, cell
 for got, want in zip(map(float, m.groups()), (sum(small) / 2, min(small), max(small))):
     assert abs(got - want) <= 0.051, (cell, small)
 PY
+
+# A --config reaches the scoring too: the recognizer option below changes nothing in the tracker,
+# so the rows are the single run's, but the scores of those rows are not.
+printf 'shoulder_columns: true\n' > "$work/columns.yml"
+bash "$script" "$build" "$sample" "$work/cfg" --seed 2 --config "$work/columns.yml" > "$work/cfg.md" \
+  2> "$work/log" || fail "--config failed: $(cat "$work/log")"
+cmp -s "$work/cfg/s01/take01/tracks.csv" "$work/one/s01/take01/tracks.csv" || fail "--config moved the rows"
+cmp -s "$work/cfg/frames.json" "$work/one/frames.json" && fail "--config did not reach pointing-recognize"
 
 # Bad input: one line, exit code 2.
 for bad in "--seeds x" "--seeds 1,2 --seed 3" "--seeds" "--seed 3 --seeds 1,2"; do

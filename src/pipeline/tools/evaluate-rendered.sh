@@ -3,8 +3,8 @@
 # `pointing-robot` itself (images -> tracker -> cascade -> recognizer), which writes the tracker's
 # rows (--tracks) and its events; then `pointing-recognize --evaluate` scores those rows per
 # direction estimator (frame level, all six in one run) and per gesture (one run per estimator).
-# The rows are the ones the robot fed its cascade, so the default estimator's gesture scores are the
-# robot's own events.
+# The rows are the ones the robot gave its recognizer, so the default estimator's gesture scores are
+# the robot's own events.
 #
 #   src/pipeline/tools/evaluate-rendered.sh BUILD_DIR DATASET OUT_DIR [--seeds N,M,...]
 #                                           [pointing-robot options...]
@@ -13,8 +13,9 @@
 #      src/pipeline/tools/evaluate-rendered.sh build-dir /tmp/r320 /tmp/r320-eval
 # Writes OUT_DIR/<subject>/<take>/{tracks.csv,labels.csv,events.jsonl,robot.log},
 # OUT_DIR/frames.json (per-estimator frame scores), OUT_DIR/gestures_<estimator>.json and prints a
-# Markdown table on stdout. A `--models DIR` among the pointing-robot options is given to
-# pointing-recognize too, so both score the same models.
+# Markdown table on stdout. A `--models DIR` or `--config FILE` among the pointing-robot options
+# is given to pointing-recognize too, so both score the same models and recognizer options (the
+# per-estimator runs keep their own --estimator).
 # --seeds 1,2,3,4: the tracker's particle filters are chaotic, so one seed says little about a
 # change; the whole run is repeated per tracker seed (pointing-robot --seed) into
 # OUT_DIR/seed_<N>/ and the table gives each figure's mean over the seeds with its range.
@@ -51,12 +52,12 @@ if [ "${1:-}" = "--seeds" ]; then
   /usr/bin/python3 "$(dirname "$0")/rendered_table.py" "${dirs[@]}" -- $estimators
   exit 0
 fi
-models=()
+recognize_options=()
 args=("$@")
 for ((i = 0; i < ${#args[@]}; i++)); do
   case ${args[i]} in
-    --models) [ $((i + 1)) -lt ${#args[@]} ] && models=(--models "${args[i + 1]}") ;;
-    --models=*) models=(--models "${args[i]#--models=}") ;;
+    --models | --config) [ $((i + 1)) -lt ${#args[@]} ] && recognize_options+=("${args[i]}" "${args[i + 1]}") ;;
+    --models=* | --config=*) recognize_options+=("${args[i]}") ;;
   esac
 done
 robot=$build/bin/pointing-robot recognize=$build/bin/pointing-recognize
@@ -81,9 +82,9 @@ for take in "$data"/*/*/; do
 done
 [ $takes -gt 0 ] || { echo "$0: no rendered labelled take under $data" >&2; exit 2; }
 
-"$recognize" --data "$out" "${models[@]}" --phases cascade --evaluate "$out/frames.json" --events /dev/null 2> /dev/null
+"$recognize" --data "$out" "${recognize_options[@]}" --phases cascade --evaluate "$out/frames.json" --events /dev/null 2> /dev/null
 for e in $estimators; do
-  "$recognize" --data "$out" "${models[@]}" --phases cascade --estimator "$e" --evaluate "$out/gestures_$e.json" \
+  "$recognize" --data "$out" "${recognize_options[@]}" --phases cascade --estimator "$e" --evaluate "$out/gestures_$e.json" \
     --events /dev/null 2> /dev/null
 done
 

@@ -139,7 +139,8 @@ int Run(int argc, char** argv) {
   track::BodyTracker tracker(camera);
   const fs::path models = vm["models"].as<std::string>();
   pipeline::CascadePhaseProvider cascade(models, scene);
-  pipeline::Recognizer recognizer(scene, nullptr);
+  const pipeline::RecognizerOptions recognizer_options;
+  pipeline::Recognizer recognizer(scene, nullptr, recognizer_options);
   auto stage1_model = std::make_shared<const hmm::HemisphereModel>(
       hmm::LoadHemisphereModel(models / hmm::kHemisphereFile));
   hmm::Cascade stage1_only(stage1_model, nullptr, pipeline::CascadeOptionsFor(scene));
@@ -172,7 +173,8 @@ int Run(int argc, char** argv) {
     input.left = left;
     input.right = right;
     const track::BodyState body = tracker.Process(input);
-    const dataset::TrackRow row = track::ToTrackRow(body);
+    const dataset::TrackRow row =
+        pipeline::RowForRecognizer(track::ToTrackRow(body), recognizer_options);
     const auto t2 = Clock::now();
     const pipeline::PhaseEstimate estimate = cascade.Step(row);
     const auto t3 = Clock::now();
