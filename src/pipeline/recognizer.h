@@ -80,9 +80,10 @@ struct RecognizerOptions {
   /// Use the rows' shoulder columns (the image tracker's face-placed shoulders, a skeleton's
   /// joints) for the cascade and the estimators. Off by default: the shipped models were trained
   /// on rows without shoulders, whose shoulders the cascade places from the head (hmm/body.h,
-  /// 0.10 H below it); fed the tracker's (0.24 m below the face) instead, the robot recognised
-  /// 3.6 points fewer frames' phases on the 12 rendered takes (docs/direction.md, nineteenth
-  /// session). On for models trained on rows with shoulders (`pointing-sim --joints`).
+  /// 0.10 H below it); fed the tracker's (0.24 m below the face) instead, the robot's phase
+  /// events were right on 0.735 of the frames of the 12 rendered takes, against 0.769 without
+  /// (docs/direction.md, nineteenth session). On for models trained on rows with shoulders
+  /// (`pointing-sim --joints`).
   bool shoulder_columns = false;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;
