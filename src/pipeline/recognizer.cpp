@@ -102,17 +102,21 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row) {
   POINTING_CHECK(provider_ != nullptr, "Recognizer::Process(row): no phase provider");
   const dataset::TrackRow seen = RowForRecognizer(row, options_);
-  return Process(seen, provider_->Step(seen));
+  return ProcessSeen(seen, provider_->Step(seen));
 }
 
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
                                            const PhaseEstimate& estimate) {
+  return ProcessSeen(RowForRecognizer(row, options_), estimate);
+}
+
+const RecognizedFrame& Recognizer::ProcessSeen(const dataset::TrackRow& row,
+                                               const PhaseEstimate& estimate) {
   RecognizedFrame& out = frame_;
   out.frame = row.frame;
   out.time_s = row.time_s;
   out.estimate = estimate;
-  const direction::DirectionInput in =
-      MakeDirectionInput(RowForRecognizer(row, options_), estimate, options_.estimators);
+  const direction::DirectionInput in = MakeDirectionInput(row, estimate, options_.estimators);
   out.pointing_hand = in.pointing_hand;
 
   out.estimator_used.clear();

@@ -141,6 +141,9 @@ class Recognizer {
   RecognizerSummary summary() const;
 
  private:
+  // Both Process overloads: `row` already as RowForRecognizer gives it.
+  const RecognizedFrame& ProcessSeen(const dataset::TrackRow& row, const PhaseEstimate& estimate);
+
   dataset::Scene scene_;
   std::unique_ptr<PhaseProvider> provider_;
   RecognizerOptions options_;
