@@ -4,6 +4,10 @@ add_test(NAME PhaseErrors.BucketsOfAHandMadeTrace
          COMMAND ${POINTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/phase_errors_test.py
                  ${PROJECT_SOURCE_DIR}/scripts/phase_errors.py)
 set_tests_properties(PhaseErrors.BucketsOfAHandMadeTrace PROPERTIES TIMEOUT 60)
+add_test(NAME PhaseEvents.EachEventHoldsUntilTheNext
+         COMMAND ${POINTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/phase_events_test.py
+                 ${PROJECT_SOURCE_DIR}/src/pipeline/tools/phase_events.py)
+set_tests_properties(PhaseEvents.EachEventHoldsUntilTheNext PROPERTIES TIMEOUT 60)
 # training/track_dataset.sh (bash) on the shipped sample, against pointing-track itself.
 add_test(NAME TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_dataset_test.sh ${PROJECT_BINARY_DIR}

@@ -16,6 +16,9 @@ bash "$script" "$build" "$sample" "$work/one" --seed 2 > "$work/one.md" 2> "$wor
   fail "script failed: $(cat "$work/log")"
 [ -f "$work/one/frames.json" ] && [ -f "$work/one/s01/take01/events.jsonl" ] || fail "no scores written"
 [ "$(grep -c '^| `' "$work/one.md")" -eq 6 ] || fail "not six estimator rows: $(cat "$work/one.md")"
+# The robot's own phase events are scored too (phase_events.py), with the take's 262 frames.
+grep -q "^Phases (.* against labels.csv): right on 0\.[0-9]* of 262 frames; recall non_gesture" \
+  "$work/one.md" || fail "no phase line: $(tail -n 1 "$work/one.md")"
 
 bash "$script" "$build" "$sample" "$work/many" --seeds 1,2 > "$work/many.md" 2> "$work/log" ||
   fail "--seeds failed: $(cat "$work/log")"

@@ -7,9 +7,16 @@ Each OUT_DIR holds one run's frames.json (frame scores, all estimators) and gest
 (gesture scores of estimator E), as pointing-recognize --evaluate writes them. With one OUT_DIR
 the figures are that run's; with several (one per tracker seed) each figure is the mean over the
 runs followed by its range [min-max], and counts of wrong and spurious selections are summed.
+When every OUT_DIR also holds the robot's <subject>/<take>/events.jsonl, a last line scores its
+`phase` events against labels.csv (phase_events.py).
 """
+import glob
 import json
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import phase_events  # noqa: E402
 
 
 def load(out, names):
@@ -67,6 +74,17 @@ def main(argv):
               f"{sum(x['selection_wrong'] for x in g)} / {sum(x['spurious_selections'] for x in g)} "
               f"| {c([x['guidance_ok_rate'] for x in g], '{:.2f}')} of {g[0]['guidance_gestures']} "
               f"| {c([x['cursor_ok_rate'] for x in g], '{:.2f}')} of {g[0]['cursor_gestures']} |")
+    if all(glob.glob(os.path.join(o, "*", "*", "events.jsonl")) for o in outs):
+        try:
+            p = [phase_events.summary(o) for o in outs]
+        except phase_events.BadInput as e:
+            sys.exit(f"rendered_table.py: {e}")
+        recall = ", ".join(
+            f"{name} {cell([x['recall'][name] for x in p], '{:.3f}', spread)}"
+            for name in phase_events.PHASES)
+        print(f"\nPhases (the robot's `phase` events, each held until the next, against labels.csv): "
+              f"right on {cell([x['prr'] for x in p], '{:.3f}', spread)} of {p[0]['frames']} "
+              f"frames; recall {recall}.")
 
 
 if __name__ == "__main__":
