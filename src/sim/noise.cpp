@@ -10,10 +10,17 @@ namespace pointing::sim {
 TrackingNoise::TrackingNoise(const TrackingNoiseOptions& options, const StereoCameraModel& camera,
                              const Subject& subject, std::uint64_t seed)
     : options_(options), camera_(camera), rng_(seed) {
-  // Blob offsets belong to the person (sleeve length, neck): drawn from the subject, not the take.
+  // The systematic offsets belong to the person (hand size, face shape, hair): drawn from the
+  // subject, not the take.
   Rng subject_rng(DeriveSeed(subject.seed, {0x424c4f42ULL /*BLOB*/}));
-  hand_blob_offset_m_ = subject_rng.Uniform(0.0, options.max_hand_blob_offset_m);
-  face_blob_offset_m_ = subject_rng.Uniform(0.0, options.max_face_blob_offset_m);
+  hand_blob_offset_m_ =
+      subject_rng.Uniform(options.min_hand_blob_offset_m, options.max_hand_blob_offset_m);
+  face_blob_offset_m_ =
+      subject_rng.Uniform(options.min_face_blob_offset_m, options.max_face_blob_offset_m);
+  hand_surface_offset_m_ =
+      subject_rng.Uniform(options.min_hand_surface_offset_m, options.max_hand_surface_offset_m);
+  face_depth_offset_m_ =
+      subject_rng.Uniform(options.min_face_depth_offset_m, options.max_face_depth_offset_m);
   for (auto& b : joint_bias_) {
     b = Eigen::Vector3d(rng_.Normal(0, options.joint_bias_sigma_m),
                         rng_.Normal(0, options.joint_bias_sigma_m),
@@ -117,9 +124,15 @@ TrackedParts TrackingNoise::Observe(const BodyPose& pose, double time_s) {
   last_time_s_ = time_s;
   if (options_.base_rate_hz > 0) AdvanceGrid(time_s);
   // What the blobs' centroids are before tracking noise.
-  const Eigen::Vector3d face = pose.face + face_blob_offset_m_ * (-pose.R_head.col(1));
+  // Line of sight, camera -> point (the camera sits at the origin).
+  auto sight = [](const Eigen::Vector3d& p) {
+    return p.norm() > 1e-9 ? Eigen::Vector3d(p.normalized()) : Eigen::Vector3d(0, 0, 1);
+  };
+  const Eigen::Vector3d face = pose.face + face_blob_offset_m_ * pose.R_head.col(1) +
+                               face_depth_offset_m_ * sight(pose.face);
   auto hand_blob = [&](const ArmPose& arm) {
-    return Eigen::Vector3d(arm.hand + hand_blob_offset_m_ * (arm.wrist - arm.hand).normalized());
+    return Eigen::Vector3d(arm.hand + hand_blob_offset_m_ * (arm.hand - arm.wrist).normalized() -
+                           hand_surface_offset_m_ * sight(arm.hand));
   };
   const Eigen::Vector3d hands[2] = {hand_blob(pose.left), hand_blob(pose.right)};
   // Face-hand overlap in the image.

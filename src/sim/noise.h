@@ -3,7 +3,8 @@
 // The model is physical, in the image: each part's image position gets ~1 px of jitter and its
 // disparity 0.25-0.5 px, so depth error grows as z^2 sigma_d / (f b); the errors are partly
 // white and partly slow (a particle filter smooths); parts drop out now and then and leave the
-// image; the skin blob of a hand includes the wrist and that of the face the neck; and when a
+// image; the blobs' centroids and depths are offset the way our image tracker's are (the hand's
+// towards the fingertips and nearer, the face's up and deeper: TrackingNoiseOptions); and when a
 // hand covers the face in the image (pointing near 80-100 deg) the two blobs merge: stereo
 // matching mixes their depths and the trackers' repulsion pushes the estimates apart.
 #pragma once
@@ -36,10 +37,29 @@ struct TrackingNoiseOptions {
   double merge_depth_pull = 0.5;
   double merge_noise_gain = 2.0;    ///< disparity sigma multiplied by (1 + gain * overlap)
   double repulsion_fraction = 0.5;  ///< estimates pushed apart by this fraction of the hand radius
-  double max_hand_blob_offset_m = 0.04;  ///< per subject: hand blob centroid towards the wrist
-  double max_face_blob_offset_m = 0.03;  ///< per subject: face blob centroid towards the neck
-  double joint_sigma_m = 0.03;           ///< --joints: skeleton-tracker joint noise per axis
-  double joint_bias_sigma_m = 0.02;      ///< --joints: per-take joint bias per axis
+  /// Systematic offsets of what the image tracker reports, per subject uniform in [min, max],
+  /// metres. Calibrated to `pointing-robot`'s own tracker on the rendered takes of the 12 default
+  /// subjects (`pointing-sim --subjects 12 --seed 1 --render`, tracker seed 1): uniform with the
+  /// mean and spread of the per-subject medians of (tracked - true), docs/simulation.md
+  /// "Tracking noise". The hand's skin blob reaches the fingers, its centroid lies beyond the
+  /// hand's centre: along the hand (wrist -> fingertip), + = towards the fingertips (measured
+  /// 2.3 +- 0.2 cm).
+  double min_hand_blob_offset_m = 0.019;
+  double max_hand_blob_offset_m = 0.027;
+  /// Stereo sees a hand's near surface: the depth is short of the centre, along the line of
+  /// sight towards the camera (measured 3.1 +- 1.0 cm).
+  double min_hand_surface_offset_m = 0.013;
+  double max_hand_surface_offset_m = 0.049;
+  /// The face box's centre against the visible face's: along the head's up, + = towards the
+  /// crown (measured 1.1 +- 0.7 cm).
+  double min_face_blob_offset_m = 0.0;
+  double max_face_blob_offset_m = 0.023;
+  /// The face's depth lies beyond its visible centre (cheeks, hair): along the line of sight,
+  /// away from the camera (measured 1.9 +- 0.7 cm).
+  double min_face_depth_offset_m = 0.006;
+  double max_face_depth_offset_m = 0.031;
+  double joint_sigma_m = 0.03;       ///< --joints: skeleton-tracker joint noise per axis
+  double joint_bias_sigma_m = 0.02;  ///< --joints: per-take joint bias per axis
   /// Time grid the noise is drawn on, Hz; 0 = the take's own frames (one draw per frame). A
   /// multiple of the frame rate makes takes of the same people at different rates see the same
   /// noise at the instants they share (30: a 10 frames/s take is its 30 frames/s twin's every
@@ -85,9 +105,11 @@ class TrackingNoise {
   TrackingNoiseOptions options_;
   StereoCameraModel camera_;
   Rng rng_;
-  std::array<PartState, 3> parts_;  // head, left hand, right hand
-  double hand_blob_offset_m_ = 0;
-  double face_blob_offset_m_ = 0;
+  std::array<PartState, 3> parts_;    // head, left hand, right hand
+  double hand_blob_offset_m_ = 0;     ///< towards the fingertips
+  double hand_surface_offset_m_ = 0;  ///< towards the camera
+  double face_blob_offset_m_ = 0;     ///< towards the crown
+  double face_depth_offset_m_ = 0;    ///< away from the camera
   std::array<Eigen::Vector3d, 4> joint_bias_;
   std::array<Eigen::Vector3d, 4> joint_unit_{};  // base_rate_hz > 0: latest step's joint noise
   std::int64_t grid_step_ = -1;                  // base_rate_hz > 0: last step drawn

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "common/atomic_file.h"
 #include "common/check.h"
@@ -55,6 +56,19 @@ bool SimulatorOptions::IsValid(std::string* why) const {
     return fail("unknown --image-format '" + image_format + "' (expected png or jpg)");
   if (tracking.disparity_sigma_px < 0 || tracking.lateral_sigma_px < 0)
     return fail("noise sigmas must be >= 0");
+  for (const auto& [name, lo, hi] :
+       {std::tuple{"hand_blob_offset", tracking.min_hand_blob_offset_m,
+                   tracking.max_hand_blob_offset_m},
+        std::tuple{"hand_surface_offset", tracking.min_hand_surface_offset_m,
+                   tracking.max_hand_surface_offset_m},
+        std::tuple{"face_blob_offset", tracking.min_face_blob_offset_m,
+                   tracking.max_face_blob_offset_m},
+        std::tuple{"face_depth_offset", tracking.min_face_depth_offset_m,
+                   tracking.max_face_depth_offset_m}}) {
+    if (!(lo <= hi))
+      return fail(std::string("tracking noise: min_") + name + "_m must be <= max_" + name +
+                  "_m (got " + std::to_string(lo) + " > " + std::to_string(hi) + ")");
+  }
   if (tracking.base_rate_hz != 0) {
     const double ratio = tracking.base_rate_hz / fps;
     if (!(ratio >= 1 - 1e-9) || std::abs(ratio - std::round(ratio)) > 1e-9)

@@ -295,6 +295,11 @@ TEST(Simulator, RejectsBadOptions) {
   o.resolution = "1024x768";
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("1024x768"), std::string::npos);
+  o = SimulatorOptions();
+  o.tracking.min_hand_surface_offset_m = 0.05;
+  o.tracking.max_hand_surface_offset_m = 0.01;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("min_hand_surface_offset_m"), std::string::npos);
 }
 
 /// A right hand standing still at depth z (m), observed every 2 s (the slow component
@@ -326,12 +331,20 @@ double StillHandDepthErrorSd(const TrackingNoiseOptions& o, double z) {
   return std::sqrt(sum2 / n - (sum / n) * (sum / n));
 }
 
-TrackingNoiseOptions StillHandNoise() {
+/// No drop-outs, and every subject with the same systematic offsets (metres): the hand's centroid
+/// along the hand and its depth nearer, the face's centroid up and its depth deeper.
+TrackingNoiseOptions FixedOffsetNoise(double hand_along_m, double hand_near_m, double face_up_m,
+                                      double face_deep_m) {
   TrackingNoiseOptions o;
   o.dropout_rate_hz = 0;
-  o.max_hand_blob_offset_m = o.max_face_blob_offset_m = 0;
+  o.min_hand_blob_offset_m = o.max_hand_blob_offset_m = hand_along_m;
+  o.min_hand_surface_offset_m = o.max_hand_surface_offset_m = hand_near_m;
+  o.min_face_blob_offset_m = o.max_face_blob_offset_m = face_up_m;
+  o.min_face_depth_offset_m = o.max_face_depth_offset_m = face_deep_m;
   return o;
 }
+
+TrackingNoiseOptions StillHandNoise() { return FixedOffsetNoise(0, 0, 0, 0); }
 
 // Property of the noise model: depth error sd = z^2 sigma_d / (f b) (stereo error propagation).
 TEST(TrackingNoise, DepthErrorGrowsWithTheSquareOfDistance) {
@@ -341,6 +354,35 @@ TEST(TrackingNoise, DepthErrorGrowsWithTheSquareOfDistance) {
     const double expected = z * z * o.disparity_sigma_px / (cam.focal_px * cam.baseline_m);
     EXPECT_NEAR(StillHandDepthErrorSd(o, z), expected, 0.1 * expected) << "z = " << z;
   }
+}
+
+// The systematic offsets (calibrated to the image tracker, docs/simulation.md): the hand's
+// centroid moves towards the fingertips and its depth towards the camera, the face's centroid
+// towards the crown and its depth away from the camera, each by the subject's amount.
+TEST(TrackingNoise, SystematicOffsetsPointTheDocumentedWays) {
+  TrackingNoiseOptions o = FixedOffsetNoise(0.02, 0.03, 0.01, 0.04);
+  o.disparity_sigma_px = o.lateral_sigma_px = 0;
+  const StereoCameraModel cam = StereoCameraModel::ForResolution(320, 240);
+  TrackingNoise noise(o, cam, Subject{}, 5);
+  BodyPose pose;
+  pose.R_head = BodyRotation(0);
+  pose.face = Eigen::Vector3d(0.0, -0.3, 3.0);
+  for (ArmPose* arm : {&pose.left, &pose.right}) {
+    arm->hand = Eigen::Vector3d(arm == &pose.left ? 0.3 : -0.3, 0.5, 3.0);
+    arm->wrist = arm->hand + Eigen::Vector3d(0, -0.08, 0);  // a hanging hand: fingers down
+    arm->shoulder = arm->elbow = arm->wrist;
+  }
+  const TrackedParts seen = noise.Observe(pose, 0.0);
+  ASSERT_TRUE(seen.head && seen.right_hand);
+  const Eigen::Vector3d sight_face = pose.face.normalized(),
+                        sight_hand = pose.right.hand.normalized();
+  // Expected: 1 cm up the head (R_head's up is camera -y) plus 4 cm away along the line of sight.
+  const Eigen::Vector3d face = pose.face + 0.01 * pose.R_head.col(1) + 0.04 * sight_face;
+  const Eigen::Vector3d hand = pose.right.hand + Eigen::Vector3d(0, 0.02, 0) - 0.03 * sight_hand;
+  EXPECT_LT((*seen.head - face).norm(), 1e-6) << seen.head->transpose();
+  EXPECT_LT((*seen.right_hand - hand).norm(), 1e-6) << seen.right_hand->transpose();
+  EXPECT_LT(seen.head->y(), pose.face.y());              // above the face's centre
+  EXPECT_GT(seen.right_hand->y(), pose.right.hand.y());  // beyond it towards the fingers
 }
 
 // base_rate_hz: takes at 10 and 30 frames/s of the same people see the same tracker output at
