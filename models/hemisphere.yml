@@ -1,6 +1,7 @@
 format_version: 1
 kind: hemisphere_hmm
 observation: (hand - shoulder) / arm_length in the arm frame (outward, up, forward)
+shoulder_columns: false
 options:
   transition_sigma_deg: 20
   transition_cutoff_deg: 45

@@ -235,7 +235,9 @@ std::string TrainingSummary::Report() const {
   for (const auto& [k, v] : gestures_per_scale) os << " " << k << "=" << v;
   os << "\nstage 1: " << hemisphere_samples << " point_to samples, " << hemisphere.message << ", "
      << hemisphere.total_iterations << " EM iterations, log-likelihood "
-     << hemisphere.log_likelihood << "\nstage 2: " << spotting.BriefReport() << "\n";
+     << hemisphere.log_likelihood
+     << (shoulder_columns ? ", shoulders from the rows" : ", shoulders from the head")
+     << "\nstage 2: " << spotting.BriefReport() << "\n";
   for (int c = 0; c < hmm::kPhaseCount; ++c) {
     const auto& bw = spotting.baum_welch[c];
     os << "  " << hmm::PhaseName(static_cast<hmm::Phase>(c)) << ": " << bw.iterations
@@ -283,8 +285,18 @@ Models Train(const dataset::Dataset& data, const TrainOptions& options, Training
     tick();
   }
   s.hemisphere_samples = static_cast<int>(samples.size());
-  auto stage1 = std::make_shared<const hmm::HemisphereModel>(
-      hmm::HemisphereModel::Train(samples, options.hemisphere, &s.hemisphere));
+  hmm::HemisphereModel trained =
+      hmm::HemisphereModel::Train(samples, options.hemisphere, &s.hemisphere);
+  // The body estimate took the rows' shoulders wherever they had them (HemisphereSamples); the
+  // models say so, and the cascade below and at run time then uses them as well.
+  trained.set_shoulder_columns(std::any_of(takes.begin(), takes.end(), [](const auto* t) {
+    return std::any_of(t->tracks.begin(), t->tracks.end(), [](const dataset::TrackRow& row) {
+      return (row.left_shoulder && row.left_shoulder->allFinite()) ||
+             (row.right_shoulder && row.right_shoulder->allFinite());
+    });
+  }));
+  s.shoulder_columns = trained.shoulder_columns();
+  auto stage1 = std::make_shared<const hmm::HemisphereModel>(std::move(trained));
   tick();
 
   std::array<std::vector<hmm::Sequence>, hmm::kPhaseCount> windows;

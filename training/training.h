@@ -56,6 +56,8 @@ struct TrainingSummary {
   std::map<std::string, int> gestures_per_phase;  ///< labelled segments per phase name
   std::map<std::string, int> gestures_per_scale;  ///< point_to segments per scale name
   int hemisphere_samples = 0;
+  /// A training row had a shoulder column (HemisphereModel::shoulder_columns of the models).
+  bool shoulder_columns = false;
   hmm::HemisphereTrainingSummary hemisphere;
   hmm::SpottingTrainingSummary spotting;
   double seconds = 0.0;

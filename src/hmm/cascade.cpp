@@ -103,7 +103,22 @@ double Cascade::ColumnTime(double time_s) {
   return about_s;
 }
 
-CascadeOutput Cascade::Process(const BodyFrame& frame) {
+CascadeOutput Cascade::Process(const BodyFrame& input) {
+  CascadeOutput out;
+  if (stage1_->shoulder_columns() ||
+      (!input.left_shoulder_camera && !input.right_shoulder_camera)) {
+    out = ProcessFrame(input);
+  } else {
+    BodyFrame frame = input;  // models trained without shoulder columns: placed from the head
+    frame.left_shoulder_camera.reset();
+    frame.right_shoulder_camera.reset();
+    out = ProcessFrame(frame);
+  }
+  out.shoulder_columns = stage1_->shoulder_columns();
+  return out;
+}
+
+CascadeOutput Cascade::ProcessFrame(const BodyFrame& frame) {
   // The body estimator's state (height filter, pointing hand) also moves at the model rate.
   const double period = 1.0 / window_options_.model_fps;
   const bool body_tick = !options_.model_rate_stages || !std::isfinite(frame.time_s) ||

@@ -48,6 +48,9 @@ struct CascadeOptions {
 
 struct CascadeOutput {
   double time_s = 0.0;
+  /// Whether the input's shoulders were used (HemisphereModel::shoulder_columns); false: `body`'s
+  /// shoulders were placed from the head.
+  bool shoulder_columns = false;
   /// True when this frame had no head or no pointing hand and repeats the previous outputs (for
   /// at most CascadeOptions::reset_after_s after the hand was last seen; then it holds nothing).
   bool carried = false;
@@ -82,10 +85,14 @@ class Cascade {
           std::shared_ptr<const SpottingModel> stage2, const CascadeOptions& options = {},
           const SpottingOptions& window = {});
   void Reset();
+  /// One frame. The frame's shoulders are ignored unless stage 1 was trained with shoulder
+  /// columns (HemisphereModel::shoulder_columns).
   CascadeOutput Process(const BodyFrame& frame);
   const CascadeOptions& options() const { return options_; }
 
  private:
+  // Process with the frame's shoulders already as the models want them.
+  CascadeOutput ProcessFrame(const BodyFrame& frame);
   // The feature window and its tick clock back to empty.
   void ResetWindow();
   // The time of the frame the window's newest column is about at the model tick of frame time

@@ -127,10 +127,17 @@ class HemisphereModel {
   const std::vector<std::vector<int>>& successors() const { return successors_; }
   /// The Gaussian part g_ij of A on those neighbours (each row sums to 1).
   const std::vector<std::vector<double>>& neighbour_weights() const { return neighbour_weights_; }
+  /// Whether the training rows' shoulder columns placed the shoulders (hemisphere.yml
+  /// `shoulder_columns`; pointing-train sets it when a training row had one). false: the body
+  /// estimate placed every training shoulder from the head (body.h), and the cascade ignores its
+  /// input's shoulders too, so that the models see the body frame they were trained in.
+  bool shoulder_columns() const { return shoulder_columns_; }
+  void set_shoulder_columns(bool shoulder_columns) { shoulder_columns_ = shoulder_columns; }
 
  private:
   HemisphereGrid grid_;
   HemisphereOptions options_;
+  bool shoulder_columns_ = false;
   Hmm hmm_;
   std::vector<std::vector<int>> successors_;
   std::vector<std::vector<double>> neighbour_weights_;

@@ -273,6 +273,7 @@ void SaveHemisphereModel(const std::filesystem::path& path, const HemisphereMode
   Begin(e, "hemisphere_hmm");
   e << YAML::Key << "observation" << YAML::Value
     << "(hand - shoulder) / arm_length in the arm frame (outward, up, forward)";
+  e << YAML::Key << "shoulder_columns" << YAML::Value << model.shoulder_columns();
   e << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "transition_sigma_deg" << YAML::Value << o.transition_sigma_deg;
   e << YAML::Key << "transition_cutoff_deg" << YAML::Value << o.transition_cutoff_deg;
@@ -345,7 +346,17 @@ HemisphereModel LoadHemisphereModel(const std::filesystem::path& path) {
     emissions.push_back(r.Mixture(r.Get(states[j], "emission", p), Reader::Join(p, "emission"),
                                   o.components, 3, CovarianceType::kFull));
   }
-  return HemisphereModel(o, std::move(emissions));
+  HemisphereModel model(o, std::move(emissions));
+  // Optional: files written before it have none, and were trained on rows without shoulders
+  // (every model of this project until then).
+  if (root["shoulder_columns"]) {
+    try {
+      model.set_shoulder_columns(root["shoulder_columns"].as<bool>());
+    } catch (const YAML::Exception&) {
+      r.Fail("shoulder_columns", "expected true or false");
+    }
+  }
+  return model;
 }
 
 void SaveSpottingModel(const std::filesystem::path& path, const SpottingModel& model) {

@@ -85,6 +85,7 @@ PhaseEstimate ToPhaseEstimate(const hmm::CascadeOutput& out) {
   e.pointing_hand = ToDataset(out.pointing_hand);
   e.mapped_hand_camera = out.mapped_hand_camera;
   e.mapped_hand_posterior_camera = out.mapped_hand_posterior_camera;
+  e.shoulder_columns = out.shoulder_columns;
   if (out.body) {
     e.shoulder_camera = out.body->shoulder_camera;
     e.head_camera = out.body->head_camera;

@@ -18,8 +18,7 @@ namespace {
 std::span<const YamlField<RecognizerOptions>> FieldsOf(const RecognizerOptions&) {
   using S = RecognizerOptions;
   static const YamlField<S> fields[] = {POINTING_YAML_FIELD(S, estimator),
-                                        POINTING_YAML_FIELD(S, fallback_estimator),
-                                        POINTING_YAML_FIELD(S, shoulder_columns)};
+                                        POINTING_YAML_FIELD(S, fallback_estimator)};
   return fields;
 }
 

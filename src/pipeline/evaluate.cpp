@@ -120,8 +120,7 @@ bool EvaluateTake(const dataset::Take& take, const dataset::Scene& scene,
                             direction::MakeEstimator(name, options.recognizer.estimators));
 
   std::vector<Event> events;
-  for (const auto& track_row : take.tracks) {
-    const dataset::TrackRow row = RowForRecognizer(track_row, options.recognizer);
+  for (const auto& row : take.tracks) {
     const PhaseEstimate estimate = provider->Step(row);
     const auto& frame = recognizer.Process(row, estimate);
     events.insert(events.end(), frame.events.begin(), frame.events.end());

@@ -25,15 +25,6 @@ RecognizerOptions OnboardRecognizerOptions() {
   return options;
 }
 
-dataset::TrackRow RowForRecognizer(const dataset::TrackRow& row, const RecognizerOptions& options) {
-  dataset::TrackRow out = row;
-  if (!options.shoulder_columns) {
-    out.left_shoulder.reset();
-    out.right_shoulder.reset();
-  }
-  return out;
-}
-
 bool RecognizerOptions::IsValid(std::string* why) const {
   auto known = [](const std::string& name) {
     for (auto n : direction::EstimatorNames())
@@ -83,6 +74,10 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const direction::EstimatorOptions& options) {
   direction::DirectionInput in;
   in.parts = direction::BodyParts::FromTrackRow(row);
+  if (!estimate.shoulder_columns) {
+    in.parts.left_shoulder.reset();
+    in.parts.right_shoulder.reset();
+  }
   in.pointing_hand = estimate.pointing_hand != dataset::Hand::kNone
                          ? estimate.pointing_hand
                          : direction::ChoosePointingHand(in.parts, options);
@@ -101,17 +96,11 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
 
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row) {
   POINTING_CHECK(provider_ != nullptr, "Recognizer::Process(row): no phase provider");
-  const dataset::TrackRow seen = RowForRecognizer(row, options_);
-  return ProcessSeen(seen, provider_->Step(seen));
+  return Process(row, provider_->Step(row));
 }
 
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
                                            const PhaseEstimate& estimate) {
-  return ProcessSeen(RowForRecognizer(row, options_), estimate);
-}
-
-const RecognizedFrame& Recognizer::ProcessSeen(const dataset::TrackRow& row,
-                                               const PhaseEstimate& estimate) {
   RecognizedFrame& out = frame_;
   out.frame = row.frame;
   out.time_s = row.time_s;

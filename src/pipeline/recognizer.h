@@ -30,6 +30,10 @@ struct PhaseEstimate {
   std::optional<Eigen::Vector3d> shoulder_camera;  ///< the pointing shoulder, when estimated
   std::optional<double> arm_length_m;              ///< estimated arm length, metres
   std::optional<Eigen::Vector3d> head_camera;      ///< the body estimate's filtered head
+  /// Whether the provider's body frame took the rows' shoulder columns. false (the cascade with
+  /// models trained without them, hmm::HemisphereModel::shoulder_columns): the direction
+  /// estimators ignore the rows' shoulders as well, so that the rays start at the cascade's.
+  bool shoulder_columns = true;
   /// log p(O | lambda) for non_gesture, move_to, point_to (the paper's Fig. 16), if known.
   std::optional<std::array<double, 3>> log_likelihoods;
 };
@@ -54,17 +58,12 @@ class LabelPhaseProvider final : public PhaseProvider {
   std::map<std::int64_t, dataset::LabelRow> by_frame_;
 };
 
-struct RecognizerOptions;
-
-/// `row` as the recognizer and its provider see it: without its shoulder columns unless
-/// `options.shoulder_columns`.
-dataset::TrackRow RowForRecognizer(const dataset::TrackRow& row, const RecognizerOptions& options);
-
 /// The estimators' input for one frame, the one rule of the recognizer and of pointing-eval (which
-/// gets its estimate from ToPhaseEstimate): the row's parts; the provider's pointing hand, else
-/// the most extended one; its mapped hands, arm length and filtered head as given (also on frames
-/// where the cascade carries the last ray while the hand is not seen); its shoulder for the
-/// pointing side when the row has none there.
+/// gets its estimate from ToPhaseEstimate): the row's parts (without its shoulders unless
+/// `estimate.shoulder_columns`); the provider's pointing hand, else the most extended one; its
+/// mapped hands, arm length and filtered head as given (also on frames where the cascade carries
+/// the last ray while the hand is not seen); its shoulder for the pointing side when the row has
+/// none there.
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const PhaseEstimate& estimate,
                                              const direction::EstimatorOptions& options);
@@ -77,14 +76,6 @@ struct RecognizerOptions {
   std::string estimator = "hmm_posterior";
   /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
   std::string fallback_estimator = "head_hand";
-  /// Use the rows' shoulder columns (the image tracker's face-placed shoulders, a skeleton's
-  /// joints) for the cascade and the estimators. Off by default: the shipped models were trained
-  /// on rows without shoulders, whose shoulders the cascade places from the head (hmm/body.h,
-  /// 0.10 H below it); fed the tracker's (0.24 m below the face) instead, the robot's phase
-  /// events were right on 0.735 of the frames of the 12 rendered takes, against 0.769 without
-  /// (docs/direction.md, nineteenth session). On for models trained on rows with shoulders
-  /// (`pointing-sim --joints`).
-  bool shoulder_columns = false;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;
   EventGeneratorOptions events;
@@ -130,9 +121,7 @@ class Recognizer {
   /// state a frame allocates nothing (docs/performance.md).
   /// @throws std::invalid_argument without a provider.
   const RecognizedFrame& Process(const dataset::TrackRow& row);
-  /// The same with the provider's output given (e.g. computed once for several recognizers), which
-  /// must come from RowForRecognizer(row, options): this call drops the shoulders too, the
-  /// provider does not.
+  /// The same with the provider's output given (e.g. computed once for several recognizers).
   const RecognizedFrame& Process(const dataset::TrackRow& row, const PhaseEstimate& estimate);
 
   /// X_robot_camera when the scene has a camera_pose.
@@ -141,9 +130,6 @@ class Recognizer {
   RecognizerSummary summary() const;
 
  private:
-  // Both Process overloads: `row` already as RowForRecognizer gives it.
-  const RecognizedFrame& ProcessSeen(const dataset::TrackRow& row, const PhaseEstimate& estimate);
-
   dataset::Scene scene_;
   std::unique_ptr<PhaseProvider> provider_;
   RecognizerOptions options_;

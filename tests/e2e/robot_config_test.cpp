@@ -58,8 +58,8 @@ TEST_F(RobotConfig, PrintedConfigRunsLikeNoConfig) {
   EXPECT_NE(plain.find("\"guidance\""), std::string::npos);
   EXPECT_EQ(Read(Path("configured.jsonl")), plain);
   // A changed tracker key reaches the tracker: another seed of its particle filters changes the
-  // events. (The trunk turn no longer does: it turns only the shoulders, which the recognizer
-  // drops by default, RecognizerOptions::shoulder_columns.)
+  // events. (The trunk turn no longer does: it turns only the shoulders, which the shipped
+  // models ignore, hmm::HemisphereModel::shoulder_columns.)
   Write("seed.yml", "tracker:\n  seed: 2\n");
   ASSERT_EQ(Run("--config " + Path("seed.yml").string(), Path("seed.jsonl")), 0);
   EXPECT_NE(Read(Path("seed.jsonl")), plain);

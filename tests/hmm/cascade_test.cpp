@@ -158,6 +158,46 @@ TEST(Cascade, MissingAndNanPartsAreCarriedNeverPropagated) {
   EXPECT_TRUE(out.window.has_value() && out.window->allFinite());
 }
 
+// Models trained without shoulder columns ignore the input's shoulders: the outputs are those of
+// the same frames without them. Models trained with them take them as the body's shoulders.
+TEST(Cascade, TheInputsShouldersCountOnlyForModelsTrainedWithThem) {
+  HemisphereModel with = HemisphereModel::Prior();
+  with.set_shoulder_columns(true);
+  Cascade head_placed(std::make_shared<const HemisphereModel>(HemisphereModel::Prior()), nullptr);
+  Cascade bare(std::make_shared<const HemisphereModel>(HemisphereModel::Prior()), nullptr);
+  Cascade columns(std::make_shared<const HemisphereModel>(with), nullptr);
+  const Eigen::Vector3d right_shoulder(-0.18, -0.02, 3.08);  // 8 cm lower than the head places it
+  int windows = 0;
+  for (int i = 0; i < 12; ++i) {
+    const BodyFrame plain = Person(0.1 * i, Eigen::Vector3d(-0.25 - 0.02 * i, -0.2, 2.5));
+    BodyFrame shouldered = plain;
+    shouldered.left_shoulder_camera = Eigen::Vector3d(0.18, -0.02, 3.08);
+    shouldered.right_shoulder_camera = right_shoulder;
+    const CascadeOutput a = head_placed.Process(shouldered), b = bare.Process(plain);
+    const CascadeOutput c = columns.Process(shouldered);
+    EXPECT_FALSE(a.shoulder_columns);
+    EXPECT_TRUE(c.shoulder_columns);
+    ASSERT_TRUE(a.body && b.body && c.body);
+    EXPECT_EQ(a.body->shoulder_camera, b.body->shoulder_camera);
+    EXPECT_FALSE(a.body->shoulder_observed);
+    EXPECT_EQ(a.state, b.state);
+    ASSERT_EQ(a.mapped_hand_posterior_camera.has_value(),
+              b.mapped_hand_posterior_camera.has_value());
+    if (a.mapped_hand_posterior_camera) {
+      EXPECT_EQ(*a.mapped_hand_posterior_camera, *b.mapped_hand_posterior_camera);
+    }
+    ASSERT_EQ(a.window.has_value(), b.window.has_value());
+    if (a.window) {
+      EXPECT_EQ(*a.window, *b.window);
+      ++windows;
+    }
+    EXPECT_TRUE(c.body->shoulder_observed);
+    EXPECT_TRUE(c.body->shoulder_camera.isApprox(right_shoulder, 1e-12));
+    EXPECT_GT((c.body->shoulder_camera - a.body->shoulder_camera).norm(), 0.05);
+  }
+  EXPECT_GT(windows, 3);  // the features compared, not only the body
+}
+
 // The mapped hands lie on the sphere of direction_radius arm lengths around the shoulder, and the
 // same state gives the same direction from the shoulder at any radius.
 TEST(Cascade, MappedHandsLieOnTheDirectionSphere) {

@@ -181,6 +181,26 @@ TEST_F(ModelIo, HemisphereDirectionRadius) {
   EXPECT_THROW(HemisphereModel::Prior(o), std::invalid_argument);
 }
 
+// shoulder_columns round-trips; a file without it (every model before the twentieth session) was
+// trained on rows without shoulders; anything but a boolean is refused by key.
+TEST_F(ModelIo, HemisphereShoulderColumns) {
+  const fs::path p = dir_ / kHemisphereFile;
+  HemisphereModel h = HemisphereModel::Prior();
+  EXPECT_FALSE(h.shoulder_columns());
+  h.set_shoulder_columns(true);
+  SaveHemisphereModel(p, h);
+  EXPECT_TRUE(LoadHemisphereModel(p).shoulder_columns());
+  const std::string text = ReadTextFile(p);
+  WriteFileAtomically(dir_ / "old.yml",
+                      std::regex_replace(text, std::regex("shoulder_columns: true\n"), ""));
+  ASSERT_EQ(ReadTextFile(dir_ / "old.yml").find("shoulder_columns"), std::string::npos);
+  EXPECT_FALSE(LoadHemisphereModel(dir_ / "old.yml").shoulder_columns());
+  WriteFileAtomically(dir_ / "bad.yml",
+                      std::regex_replace(text, std::regex("shoulder_columns: true"),
+                                         "shoulder_columns: sometimes"));
+  EXPECT_EQ(WhereLoadFails(LoadHemisphereModel, dir_ / "bad.yml"), "shoulder_columns");
+}
+
 // The options are checked as the model checks them (HemisphereOptions::IsValid), so a bad one is
 // a FileError naming its key, not the model's std::invalid_argument (the fuzzers' contract).
 TEST_F(ModelIo, HemisphereOptionsTheModelRefusesAreFileErrorsNamingTheKey) {

@@ -147,27 +147,24 @@ TEST(Recognizer, MappedHandFromTheProviderIsUsed) {
   EXPECT_NEAR(g.task->cursor->u, 0.75, 1e-9);  // u along up x normal = -x: (2.05 - 1.375) / 0.9
 }
 
-TEST(Recognizer, TheRowsShouldersReachTheCascadeAndTheRayOnlyWhenAsked) {
-  // A provider that records whether its row had shoulders and places its own, as the cascade
-  // does from the head when the row has none.
-  struct Seen {
-    bool shoulders = false;
-  };
+TEST(Recognizer, TheRowsShouldersReachTheRayOnlyWhenTheProviderUsedThem) {
+  // A provider that places its own shoulder, as the cascade does from the head with models
+  // trained without shoulder columns, and says whether it took the row's.
   class Placing final : public PhaseProvider {
    public:
-    Placing(Seen* seen, Eigen::Vector3d placed) : seen_(seen), placed_(placed) {}
+    Placing(bool columns, Eigen::Vector3d placed) : columns_(columns), placed_(placed) {}
     std::string_view name() const override { return "placing"; }
-    PhaseEstimate Step(const dataset::TrackRow& row) override {
-      seen_->shoulders = row.left_shoulder.has_value() || row.right_shoulder.has_value();
+    PhaseEstimate Step(const dataset::TrackRow&) override {
       PhaseEstimate e;
       e.phase = Phase::kPointTo;
       e.pointing_hand = Hand::kRight;
       e.shoulder_camera = placed_;
+      e.shoulder_columns = columns_;
       return e;
     }
 
    private:
-    Seen* seen_;
+    bool columns_;
     Eigen::Vector3d placed_;
   };
   const Eigen::Vector3d placed(-0.10, -0.14, 2.87);
@@ -178,32 +175,30 @@ TEST(Recognizer, TheRowsShouldersReachTheCascadeAndTheRayOnlyWhenAsked) {
   row.right_shoulder = Eigen::Vector3d(-0.18, -0.06, 2.88);  // the tracker's, 8 cm lower
 
   for (const bool columns : {false, true}) {
-    SCOPED_TRACE(columns ? "shoulder_columns" : "default");
+    SCOPED_TRACE(columns ? "provider used the columns" : "provider placed its own");
     RecognizerOptions o;
     o.estimator = "shoulder_hand";
-    o.shoulder_columns = columns;
-    Seen seen;
-    Recognizer r(ExampleScene(), std::make_unique<Placing>(&seen, placed), o);
+    Recognizer r(ExampleScene(), std::make_unique<Placing>(columns, placed), o);
     const auto& f = r.Process(row);
-    EXPECT_EQ(seen.shoulders, columns);
     ASSERT_TRUE(f.ray_camera);
     EXPECT_EQ(f.estimator_used, "shoulder_hand");
     const Eigen::Vector3d origin = columns ? *row.right_shoulder : placed;
     EXPECT_TRUE(f.ray_camera->origin.isApprox(origin, 1e-12)) << f.ray_camera->origin.transpose();
 
-    // Process(row, estimate) drops them from the estimators' input as well.
+    // Process(row, estimate) and MakeDirectionInput follow the estimate the same way.
     PhaseEstimate given;
     given.phase = Phase::kPointTo;
     given.pointing_hand = Hand::kRight;
     given.shoulder_camera = placed;
+    given.shoulder_columns = columns;
     const auto& g = r.Process(row, given);
     ASSERT_TRUE(g.ray_camera);
     EXPECT_TRUE(g.ray_camera->origin.isApprox(origin, 1e-12));
-
-    const dataset::TrackRow seen_row = RowForRecognizer(row, o);
-    EXPECT_EQ(seen_row.right_shoulder.has_value(), columns);
-    EXPECT_EQ(seen_row.left_shoulder.has_value(), columns);
-    EXPECT_TRUE(seen_row.right_hand && seen_row.head);  // the rest stays
+    const direction::DirectionInput in = MakeDirectionInput(row, given, o.estimators);
+    EXPECT_EQ(in.parts.left_shoulder.has_value(), columns);  // the other side: the row's or none
+    ASSERT_TRUE(in.parts.right_shoulder);
+    EXPECT_TRUE(in.parts.right_shoulder->isApprox(origin, 1e-12));
+    EXPECT_TRUE(in.parts.right_hand && in.parts.head);  // the rest stays
   }
 }
 

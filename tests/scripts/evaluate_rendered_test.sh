@@ -42,8 +42,8 @@ PY
 
 # A --config reaches the scoring too: the recognizer option below changes nothing in the tracker,
 # so the rows are the single run's, but the scores of those rows are not.
-printf 'shoulder_columns: true\n' > "$work/columns.yml"
-bash "$script" "$build" "$sample" "$work/cfg" --seed 2 --config "$work/columns.yml" > "$work/cfg.md" \
+printf 'task: {angular_tolerance_deg: 15}\n' > "$work/tolerance.yml"
+bash "$script" "$build" "$sample" "$work/cfg" --seed 2 --config "$work/tolerance.yml" > "$work/cfg.md" \
   2> "$work/log" || fail "--config failed: $(cat "$work/log")"
 cmp -s "$work/cfg/s01/take01/tracks.csv" "$work/one/s01/take01/tracks.csv" || fail "--config moved the rows"
 cmp -s "$work/cfg/frames.json" "$work/one/frames.json" && fail "--config did not reach pointing-recognize"

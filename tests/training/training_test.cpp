@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "../eval/synthetic_takes.h"
+
 namespace pointing::training {
 namespace {
 
@@ -115,6 +117,27 @@ TEST(Training, TakesWithoutLabelsOrHandsGiveNoSamples) {
   take.labels = std::vector<dataset::LabelRow>{label};
   take.tracks[0].right_hand.reset();
   EXPECT_TRUE(HemisphereSamples(take, hmm::BodyOptions{}, hmm::HemisphereOptions{}).empty());
+}
+
+// The models say whether their rows had shoulder columns, so that the cascade later takes the
+// same body frame (hmm::HemisphereModel::shoulder_columns).
+TEST(Training, TheModelsRecordWhetherTheRowsHadShoulders) {
+  dataset::Dataset data = eval::testing::MakeDataset(2, 1);
+  TrainOptions options;
+  options.max_windows_per_class = 50;
+  options.spotting.max_iterations = 2;
+  TrainingSummary summary;
+  EXPECT_FALSE(Train(data, options, &summary).hemisphere->shoulder_columns());
+  EXPECT_FALSE(summary.shoulder_columns);
+  EXPECT_NE(summary.Report().find("shoulders from the head"), std::string::npos);
+  // One row of one take with a shoulder is enough: the body estimate uses it where it is.
+  auto& row = data.takes.front().tracks.at(3);
+  row.right_shoulder = *row.head + Eigen::Vector3d(-0.17, 0.22, 0.08);
+  EXPECT_TRUE(Train(data, options, &summary).hemisphere->shoulder_columns());
+  EXPECT_TRUE(summary.shoulder_columns);
+  EXPECT_NE(summary.Report().find("shoulders from the rows"), std::string::npos);
+  row.right_shoulder = Eigen::Vector3d(NAN, NAN, NAN);  // not finite: no shoulder
+  EXPECT_FALSE(Train(data, options, &summary).hemisphere->shoulder_columns());
 }
 
 }  // namespace

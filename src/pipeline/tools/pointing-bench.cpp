@@ -173,8 +173,7 @@ int Run(int argc, char** argv) {
     input.left = left;
     input.right = right;
     const track::BodyState body = tracker.Process(input);
-    const dataset::TrackRow row =
-        pipeline::RowForRecognizer(track::ToTrackRow(body), recognizer_options);
+    const dataset::TrackRow row = track::ToTrackRow(body);
     const auto t2 = Clock::now();
     const pipeline::PhaseEstimate estimate = cascade.Step(row);
     const auto t3 = Clock::now();
