@@ -60,7 +60,10 @@ def score(out):
         order = sorted(changes)
         held, next_change, last_frame = "non_gesture", 0, None
         for number, row in enumerate(rows, 2):
-            frame, truth = int(row["frame"]), row["phase"]
+            try:
+                frame, truth = int(row["frame"]), row["phase"]
+            except (KeyError, TypeError, ValueError) as e:
+                raise BadInput(f"{labels_path}:{number}: no frame and phase ({e!r})")
             if last_frame is not None and frame <= last_frame:
                 raise BadInput(f"{labels_path}:{number}: frame {frame} after frame {last_frame} "
                                "(expected increasing frames)")
