@@ -139,8 +139,7 @@ int Run(int argc, char** argv) {
   track::BodyTracker tracker(camera);
   const fs::path models = vm["models"].as<std::string>();
   pipeline::CascadePhaseProvider cascade(models, scene);
-  const pipeline::RecognizerOptions recognizer_options;
-  pipeline::Recognizer recognizer(scene, nullptr, recognizer_options);
+  pipeline::Recognizer recognizer(scene, nullptr);
   auto stage1_model = std::make_shared<const hmm::HemisphereModel>(
       hmm::LoadHemisphereModel(models / hmm::kHemisphereFile));
   hmm::Cascade stage1_only(stage1_model, nullptr, pipeline::CascadeOptionsFor(scene));
