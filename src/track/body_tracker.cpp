@@ -128,6 +128,9 @@ struct BodyTracker::Impl {
   detect::PersonSegmenter persons;
   std::optional<detect::SkinModel> skin;
   TorsoEstimator torso;
+  // Each hand (left, right) was raised when last observed: a raised hand that is lost may
+  // still be in front of the trunk (track/torso.h, max_hold_s).
+  std::array<bool, 2> hand_raised{false, false};
   std::array<Part, 3> parts;
   // The person region at the last full detection, and where the face was then.
   bool have_person = false;
@@ -977,9 +980,28 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   if (state.head.observed()) {
     double yaw_rad = 0.0;
     if (options_.torso.enabled) {
-      if (const auto t =
-              m.torso.Update(camera_, &m.depth, state.head.p_camera, options_.shoulders.drop_m,
-                             m.shoulder_half_width_m, input.time_s)) {
+      // A hand raised in front of the trunk spoils the fit: hold the turn from before.
+      const Eigen::Vector3d down = -options_.hands.floor_normal.normalized();
+      const double cos_rest = std::cos(options_.elbows.min_elevation_deg * M_PI / 180.0);
+      const auto square = Shoulders(state.head.p_camera, options_.shoulders,
+                                    m.shoulder_half_width_m, options_.hands.person_faces_camera);
+      const auto raised = [&](const PartState& hand, const Eigen::Vector3d& shoulder,
+                              bool* was_raised) {
+        if (!hand.observed()) return *was_raised;
+        const Eigen::Vector3d axis = hand.p_camera - shoulder;
+        *was_raised = axis.norm() > 1e-3 && axis.normalized().dot(down) <= cos_rest;
+        return *was_raised;
+      };
+      const bool left_raised = raised(state.left_hand, square.first, &m.hand_raised[0]);
+      const bool hold = raised(state.right_hand, square.second, &m.hand_raised[1]) || left_raised;
+      const auto held = hold ? m.torso.Hold(input.time_s) : std::nullopt;
+      if (held) {
+        spdlog::debug("frame {}: torso yaw {:.1f} deg held (a hand is raised)", input.frame,
+                      held->yaw_rad * 180.0 / M_PI);
+        yaw_rad = held->yaw_rad;
+      } else if (const auto t = m.torso.Update(camera_, &m.depth, state.head.p_camera,
+                                               options_.shoulders.drop_m, m.shoulder_half_width_m,
+                                               input.time_s)) {
         spdlog::debug(
             "frame {}: torso yaw {:.1f} deg, surface z {:.2f} m, {} samples, rms {:.3f} m",
             input.frame, t->yaw_rad * 180.0 / M_PI, t->surface_camera.z(), t->samples, t->rms_m);
@@ -1013,6 +1035,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         m.person_box + cv::Point(static_cast<int>(shift.x()), static_cast<int>(shift.y()));
   } else {
     m.torso.Reset();
+    m.hand_raised = {false, false};
   }
   return state;
 }

@@ -187,7 +187,8 @@ std::span<const Field<TorsoOptions>> FieldsOf(const TorsoOptions&) {
                                     POINTING_FIELD(S, min_samples),
                                     POINTING_FIELD(S, min_span_m),
                                     POINTING_FIELD(S, max_yaw_deg),
-                                    POINTING_FIELD(S, time_constant_s)};
+                                    POINTING_FIELD(S, time_constant_s),
+                                    POINTING_FIELD(S, max_hold_s)};
   return fields;
 }
 

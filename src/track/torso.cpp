@@ -24,6 +24,7 @@ bool TorsoOptions::IsValid(std::string* why) const {
   if (!(min_span_m >= 0.0)) return fail("min_span_m must be >= 0");
   if (!(max_yaw_deg > 0.0 && max_yaw_deg < 90.0)) return fail("max_yaw_deg must be in (0, 90)");
   if (!(time_constant_s >= 0.0)) return fail("time_constant_s must be >= 0");
+  if (!(max_hold_s >= 0.0)) return fail("max_hold_s must be >= 0");
   return true;
 }
 
@@ -165,6 +166,12 @@ std::optional<TorsoEstimate> TorsoEstimator::Update(const detect::StereoCamera& 
     filtered_->rms_m = now->rms_m;
   }
   last_time_s_ = time_s;
+  return filtered_;
+}
+
+std::optional<TorsoEstimate> TorsoEstimator::Hold(double time_s) const {
+  if (!filtered_ || !(options_.max_hold_s > 0.0) || time_s - last_time_s_ > options_.max_hold_s)
+    return std::nullopt;
   return filtered_;
 }
 

@@ -3,7 +3,7 @@
 // towards what they point at (the simulator's people turn up to 30 deg, 0.4 of the target's
 // bearing) brings one shoulder 10 cm nearer the camera and takes the other 10 cm away. A line
 // fitted to the depths of the trunk across the body gives the turn; the face-placed shoulder
-// pair is turned by it about its centre. Off by default (docs/tracking.md "Torso turn").
+// pair is turned by it about its centre (docs/tracking.md "Torso turn").
 #pragma once
 
 #include <Eigen/Core>
@@ -18,11 +18,13 @@
 namespace pointing::track {
 
 struct TorsoOptions {
-  /// Off: the shoulders are placed from the face alone, square to the camera's axis. Off by
-  /// default: on the 12 rendered takes it halves the shoulder line's turn error, but the shipped
-  /// models were trained on rows whose body faces the camera, and the robot's gesture decisions
-  /// got worse with turned shoulders (docs/tracking.md).
-  bool enabled = false;
+  /// Off: the shoulders are placed from the face alone, square to the camera's axis. On by
+  /// default since the twenty-first session: on the 12 rendered takes the shoulder line's turn
+  /// error on point_to frames falls from 13.8 to 7.2 deg (with max_hold_s). The shipped models
+  /// ignore the rows' shoulders (hemisphere.yml shoulder_columns: false), so the default
+  /// estimator's decisions do not change; the elbows and tracks.csv's shoulders do
+  /// (docs/tracking.md "Torso turn").
+  bool enabled = true;
   /// The trunk band searched: from the shoulder line (ShoulderOptions::drop_m below the face)
   /// this far down (chest and belly), metres, and band_half_width_ratio of the shoulders' half
   /// width either side of the face. A band of 0.2 m x 0.8 was too noisy at 320x240 (turn error
@@ -50,6 +52,12 @@ struct TorsoOptions {
   /// Low-pass filter of the turn and the surface depth over frames, seconds (stereo noise on the
   /// trunk; a turn takes about half a second); 0 = this frame's fit.
   double time_constant_s = 0.3;
+  /// An arm raised in front of the trunk fills the band with its own, nearer depths and drags
+  /// the fit towards square (the sample's gesture 2: 31 deg true, 19-26 deg at rest, 4 to -2 deg
+  /// while pointing). While a hand is raised (BodyTracker: its shoulder-hand axis at least
+  /// ElbowOptions::min_elevation_deg from hanging) the last fit is held for at most this long,
+  /// seconds; people turn before they point, not while. 0 = always fit.
+  double max_hold_s = 5.0;
 
   bool IsValid(std::string* why = nullptr) const;
 };
@@ -87,6 +95,9 @@ class TorsoEstimator {
                                       detect::DepthProvider* depth,
                                       const Eigen::Vector3d& face_camera, double drop_m,
                                       double half_width_m, double time_s);
+  /// The last filtered estimate, unchanged, while it is at most max_hold_s older than `time_s`
+  /// (seconds); nullopt after that, after Reset, or when max_hold_s is 0.
+  std::optional<TorsoEstimate> Hold(double time_s) const;
   void Reset() { filtered_.reset(); }
   const TorsoOptions& options() const { return options_; }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -358,6 +359,65 @@ TEST_F(BodyTrackerTest, TorsoTurnTurnsTheShoulderLine) {
     const Eigen::Vector3d line = *state.left_shoulder - *state.right_shoulder;
     const double turn_deg = std::atan2(line.z(), line.x()) * 180.0 / M_PI;
     EXPECT_NEAR(turn_deg, enabled ? 25.0 : 0.0, 3.0) << "enabled " << enabled;
+  }
+}
+
+TEST_F(BodyTrackerTest, TorsoTurnIsHeldWhileAHandIsRaised) {
+  // The trunk is turned 25 deg while both hands rest; then the right hand rises in front of the
+  // chest and the trunk's depths read -15 deg (what an arm across the band does to the fit, the
+  // sample's gesture 2). With TorsoOptions::max_hold_s the shoulder line keeps the 25 deg of
+  // before; with 0 it follows the spoilt fit.
+  const detect::StereoCamera camera = Camera640();
+  const Pose rest = Resting();
+  Pose raised = rest;
+  raised.right_hand = rest.head + Eigen::Vector3d(-0.25, 0.12, -0.35);
+  for (const double hold_s : {5.0, 0.0}) {
+    BodyTrackerOptions options;
+    options.torso.enabled = true;
+    options.torso.max_hold_s = hold_s;
+    BodyTracker tracker(camera, options);
+    const auto input = [&](int i) {
+      // Frames 0-5 at rest, 6-9 the hand rising, 10-13 raised; the trunk reads -15 deg from 6 on.
+      const double s = std::clamp((i - 5) / 4.0, 0.0, 1.0);
+      Pose pose = rest;
+      pose.right_hand = (1.0 - s) * *rest.right_hand + s * *raised.right_hand;
+      const auto frame = MakeFrame(camera, photo_, pose, i + 1);
+      const double yaw = (i <= 5 ? 25.0 : -15.0) * M_PI / 180.0;
+      cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
+      const double z0 = pose.head.z() + 0.1, slope = std::tan(yaw);
+      for (int v = 0; v < 480; ++v) {
+        for (int u = 0; u < 640; ++u) {
+          const double k = (u + 0.5 - camera.cx) / camera.focal_px;
+          const double z = (z0 - slope * pose.head.x()) / (1.0 - slope * k);
+          const Eigen::Vector3d p = camera.Backproject(u + 0.5, v + 0.5, z);
+          if (std::abs(p.x() - pose.head.x()) < 0.23 && p.y() > pose.head.y() + 0.1 &&
+              p.y() < pose.head.y() + 1.3) {
+            depth_mm.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(1000 * z));
+          }
+        }
+      }
+      PaintBox(&depth_mm, pose.head, 0.24, 0.24);
+      PaintBox(&depth_mm, *pose.left_hand, 0.08, 0.10);
+      PaintBox(&depth_mm, *pose.right_hand, 0.08, 0.10);
+      FrameInput in;
+      in.frame = i;
+      in.time_s = i / 30.0;
+      in.left = frame.left;
+      in.depth_mm = depth_mm;
+      return in;
+    };
+    for (int i = 0; i < 13; ++i) tracker.Process(input(i));
+    const BodyState state = tracker.Process(input(13));
+    ASSERT_TRUE(state.right_hand.observed()) << "hold " << hold_s;
+    EXPECT_LT((state.right_hand.p_camera - *raised.right_hand).norm(), 0.08) << "hold " << hold_s;
+    ASSERT_TRUE(state.left_shoulder && state.right_shoulder) << "hold " << hold_s;
+    const Eigen::Vector3d line = *state.left_shoulder - *state.right_shoulder;
+    const double turn_deg = std::atan2(line.z(), line.x()) * 180.0 / M_PI;
+    if (hold_s > 0.0) {
+      EXPECT_NEAR(turn_deg, 25.0, 3.0);
+    } else {
+      EXPECT_LT(turn_deg, 10.0);  // 8 frames at 30 frames/s towards -15 with tau 0.3 s
+    }
   }
 }
 

@@ -104,6 +104,35 @@ TEST(TorsoEstimator, UpdateLowPassFiltersTheTurn) {
   EXPECT_NEAR(torso.Update(camera, &depth, kFace, kDropM, kHalfWidthM, 0.2)->yaw_rad, raw, 1e-12);
 }
 
+TEST(TorsoEstimator, HoldKeepsTheLastFitForMaxHoldSeconds) {
+  const detect::StereoCamera camera = RgbdCamera();
+  detect::DepthProvider depth(camera);
+  TorsoOptions options;
+  options.max_hold_s = 2.0;
+  TorsoEstimator torso(options);
+  EXPECT_FALSE(torso.Hold(0.0)) << "nothing fitted yet";
+  depth.SetDepthImage(PaintChest(camera, 3.1, 25.0, false));
+  const auto fit = torso.Update(camera, &depth, kFace, kDropM, kHalfWidthM, 1.0);
+  ASSERT_TRUE(fit);
+  // Held unchanged, however many frames ask, up to max_hold_s after the fit.
+  for (const double t : {1.0, 1.5, 2.9, 3.0}) {
+    const auto held = torso.Hold(t);
+    ASSERT_TRUE(held) << t;
+    EXPECT_EQ(held->yaw_rad, fit->yaw_rad);
+    EXPECT_EQ(held->surface_camera, fit->surface_camera);
+  }
+  EXPECT_FALSE(torso.Hold(3.01));
+  // A later fit restarts the clock; Reset and max_hold_s = 0 end every hold.
+  ASSERT_TRUE(torso.Update(camera, &depth, kFace, kDropM, kHalfWidthM, 3.5));
+  EXPECT_TRUE(torso.Hold(5.4));
+  torso.Reset();
+  EXPECT_FALSE(torso.Hold(3.5));
+  options.max_hold_s = 0.0;
+  TorsoEstimator never(options);
+  ASSERT_TRUE(never.Update(camera, &depth, kFace, kDropM, kHalfWidthM, 0.0));
+  EXPECT_FALSE(never.Hold(0.0));
+}
+
 TEST(TurnedShoulders, TurnThePairAboutItsCentreAlongTheChest) {
   const Eigen::Vector3d centre(0.1, -0.06, 3.1);
   for (const double yaw_deg : {-30.0, 0.0, 25.0}) {
@@ -130,6 +159,9 @@ TEST(TorsoOptions, InvalidOptionsThrow) {
   EXPECT_THROW(TorsoEstimator{options}, std::invalid_argument);
   options = {};
   options.min_samples = 1;
+  EXPECT_THROW(TorsoEstimator{options}, std::invalid_argument);
+  options = {};
+  options.max_hold_s = -1.0;
   EXPECT_THROW(TorsoEstimator{options}, std::invalid_argument);
   EXPECT_TRUE(TorsoOptions{}.IsValid());
 }
