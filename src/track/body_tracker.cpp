@@ -1008,9 +1008,11 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         yaw_rad = t->yaw_rad;
       }
     }
-    const auto [left_shoulder, right_shoulder] =
-        Shoulders(state.head.p_camera, options_.shoulders, m.shoulder_half_width_m,
-                  options_.hands.person_faces_camera, yaw_rad);
+    // The reported joints (and the elbows' root) sit joint_drop_m below the face.
+    const auto& so = options_.shoulders;
+    const auto [left_shoulder, right_shoulder] = TurnedShoulders(
+        state.head.p_camera + Eigen::Vector3d(0.0, so.joint_drop_m, so.depth_offset_m), yaw_rad,
+        m.shoulder_half_width_m, options_.hands.person_faces_camera);
     state.left_shoulder = left_shoulder;
     state.right_shoulder = right_shoulder;
     // Elbows: the body height from the head's height above the floor plane.

@@ -88,8 +88,16 @@ struct SimilarityOptions {
 };
 
 struct ShoulderOptions {
-  /// Shoulder joint centres below the face centre (metres, along the image's down axis).
+  /// The shoulder line below the tracked face centre that the tracker's regions hang from
+  /// (metres, along the image's down axis): the reach gates of hand detection, the row where the
+  /// mask gives the shoulders' breadth, the top of the torso band.
   double drop_m = 0.24;
+  /// The reported shoulder joint centres (BodyState, tracks.csv) and the elbows' root below the
+  /// tracked face centre, metres. Drillis and Contini put the shoulder 0.118 H below the eyes
+  /// (0.21 m at 1.75 m); the simulator's true joints are 0.170 m below its face centre, and our
+  /// tracked face sits 1-2 cm above that (docs/simulation.md). With drop_m the reported joints
+  /// were 5.7 cm too low on the 12 rendered takes (docs/tracking.md "Torso turn").
+  double joint_drop_m = 0.185;
   /// Half the distance between the shoulder joint centres when the person region does not give
   /// it, metres (biacromial breadth ~0.39 m).
   double half_width_m = 0.18;

@@ -144,10 +144,10 @@ std::span<const Field<SimilarityOptions>> FieldsOf(const SimilarityOptions&) {
 
 std::span<const Field<ShoulderOptions>> FieldsOf(const ShoulderOptions&) {
   using S = ShoulderOptions;
-  static const Field<S> fields[] = {POINTING_FIELD(S, drop_m), POINTING_FIELD(S, half_width_m),
-                                    POINTING_FIELD(S, min_half_width_m),
-                                    POINTING_FIELD(S, max_half_width_m),
-                                    POINTING_FIELD(S, depth_offset_m)};
+  static const Field<S> fields[] = {
+      POINTING_FIELD(S, drop_m),           POINTING_FIELD(S, joint_drop_m),
+      POINTING_FIELD(S, half_width_m),     POINTING_FIELD(S, min_half_width_m),
+      POINTING_FIELD(S, max_half_width_m), POINTING_FIELD(S, depth_offset_m)};
   return fields;
 }
 

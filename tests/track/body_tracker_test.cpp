@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string_view>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -87,6 +88,28 @@ TEST_F(BodyTrackerTest, DetectsThenTracksAStandingPerson) {
   }
   EXPECT_EQ(tracker.summary().full_detections, 1);
   EXPECT_EQ(tracker.summary().face_viola_jones, 1);
+}
+
+TEST_F(BodyTrackerTest, ReportedShouldersHangJointDropBelowTheFace) {
+  // The pair's centre is ShoulderOptions::joint_drop_m below the tracked face and depth_offset_m
+  // behind it, whatever the trunk's turn; drop_m (the regions' shoulder line) does not move it.
+  for (const auto& [joint_drop_m, drop_m] :
+       {std::pair{0.185, 0.24}, std::pair{0.30, 0.24}, std::pair{0.185, 0.20}}) {
+    BodyTrackerOptions options;
+    options.shoulders.joint_drop_m = joint_drop_m;
+    options.shoulders.drop_m = drop_m;
+    BodyTracker tracker(Camera640(), options);
+    for (int i = 0; i < 3; ++i) {
+      const BodyState state =
+          tracker.Process(Input(MakeFrame(Camera640(), photo_, Resting(), i + 1), i));
+      ASSERT_TRUE(state.head.observed() && state.left_shoulder && state.right_shoulder);
+      const Eigen::Vector3d centre = 0.5 * (*state.left_shoulder + *state.right_shoulder);
+      const Eigen::Vector3d expected =
+          state.head.p_camera +
+          Eigen::Vector3d(0.0, joint_drop_m, options.shoulders.depth_offset_m);
+      EXPECT_LT((centre - expected).norm(), 1e-12) << joint_drop_m << " " << drop_m;
+    }
+  }
 }
 
 TEST_F(BodyTrackerTest, HandsCrossingInDepthKeepTheirSides) {
