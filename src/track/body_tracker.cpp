@@ -206,12 +206,13 @@ void BodyTracker::Reset() {
 
 namespace {
 
-/// Shoulder joint centres (left, right) placed from the face (paper: "using the face"), the pair
+/// Shoulders (left, right) placed from the face (paper: "using the face"), drop_m below it
+/// (ShoulderOptions::drop_m for the regions, joint_drop_m for the reported joints), the pair
 /// turned by the trunk's yaw_rad (0 = square to the camera's axis; track/torso.h).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> Shoulders(const Eigen::Vector3d& face,
+std::pair<Eigen::Vector3d, Eigen::Vector3d> Shoulders(const Eigen::Vector3d& face, double drop_m,
                                                       const ShoulderOptions& o, double half_width_m,
                                                       bool faces_camera, double yaw_rad = 0.0) {
-  const Eigen::Vector3d centre = face + Eigen::Vector3d(0.0, o.drop_m, o.depth_offset_m);
+  const Eigen::Vector3d centre = face + Eigen::Vector3d(0.0, drop_m, o.depth_offset_m);
   return TurnedShoulders(centre, yaw_rad, half_width_m, faces_camera);
 }
 
@@ -477,8 +478,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     m.frames_since_hand_detection = 0;
     const bool faces_camera = options_.hands.person_faces_camera;
     // Indexed by part (kLeft, kRight); the face stands in for the head.
-    const auto shoulder_pair =
-        Shoulders(face, options_.shoulders, m.shoulder_half_width_m, faces_camera);
+    const auto shoulder_pair = Shoulders(face, options_.shoulders.drop_m, options_.shoulders,
+                                         m.shoulder_half_width_m, faces_camera);
     const Eigen::Vector3d shoulder[3] = {face, shoulder_pair.first, shoulder_pair.second};
     // Gates: not a tracked hand, not behind the body, within an arm's reach of a shoulder.
     const auto rejected = [&](const detect::HandBlob& b) -> const char* {
@@ -983,8 +984,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       // A hand raised in front of the trunk spoils the fit: hold the turn from before.
       const Eigen::Vector3d down = -options_.hands.floor_normal.normalized();
       const double cos_rest = std::cos(options_.elbows.min_elevation_deg * M_PI / 180.0);
-      const auto square = Shoulders(state.head.p_camera, options_.shoulders,
-                                    m.shoulder_half_width_m, options_.hands.person_faces_camera);
+      const auto square =
+          Shoulders(state.head.p_camera, options_.shoulders.drop_m, options_.shoulders,
+                    m.shoulder_half_width_m, options_.hands.person_faces_camera);
       const auto raised = [&](const PartState& hand, const Eigen::Vector3d& shoulder,
                               bool* was_raised) {
         if (!hand.observed()) return *was_raised;
@@ -1009,10 +1011,9 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       }
     }
     // The reported joints (and the elbows' root) sit joint_drop_m below the face.
-    const auto& so = options_.shoulders;
-    const auto [left_shoulder, right_shoulder] = TurnedShoulders(
-        state.head.p_camera + Eigen::Vector3d(0.0, so.joint_drop_m, so.depth_offset_m), yaw_rad,
-        m.shoulder_half_width_m, options_.hands.person_faces_camera);
+    const auto [left_shoulder, right_shoulder] =
+        Shoulders(state.head.p_camera, options_.shoulders.joint_drop_m, options_.shoulders,
+                  m.shoulder_half_width_m, options_.hands.person_faces_camera, yaw_rad);
     state.left_shoulder = left_shoulder;
     state.right_shoulder = right_shoulder;
     // Elbows: the body height from the head's height above the floor plane.
