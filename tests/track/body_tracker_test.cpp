@@ -61,6 +61,37 @@ void PaintBox(cv::Mat* depth_mm, const Eigen::Vector3d& c, double w, double h) {
   (*depth_mm)(r & cv::Rect(0, 0, 640, 480)).setTo(static_cast<int>(std::lround(1000 * c.z())));
 }
 
+/// The RGB-D input (Camera640, frame number and time at 30 frames/s from `i`) of `frame` whose
+/// trunk is a plane 0.1 m behind the head turned by yaw_rad about the vertical (its camera +x
+/// side farther away for yaw_rad > 0), 0.46 m wide, from 0.1 to 1.3 m below the head; the head
+/// and the hands are boxes at their depths, the wall is at 4.5 m.
+FrameInput TurnedTrunkInput(const testing::SceneFrame& frame, double yaw_rad, std::int64_t i) {
+  const detect::StereoCamera camera = Camera640();
+  const Pose& t = frame.truth;
+  cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
+  const double z0 = t.head.z() + 0.1, slope = std::tan(yaw_rad);
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const double k = (u + 0.5 - camera.cx) / camera.focal_px;
+      const double z = (z0 - slope * t.head.x()) / (1.0 - slope * k);  // the plane on this ray
+      const Eigen::Vector3d p = camera.Backproject(u + 0.5, v + 0.5, z);
+      if (std::abs(p.x() - t.head.x()) < 0.23 && p.y() > t.head.y() + 0.1 &&
+          p.y() < t.head.y() + 1.3) {
+        depth_mm.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(1000 * z));
+      }
+    }
+  }
+  PaintBox(&depth_mm, t.head, 0.24, 0.24);
+  PaintBox(&depth_mm, *t.left_hand, 0.08, 0.10);
+  PaintBox(&depth_mm, *t.right_hand, 0.08, 0.10);
+  FrameInput in;
+  in.frame = i;
+  in.time_s = i / 30.0;
+  in.left = frame.left;
+  in.depth_mm = depth_mm;
+  return in;
+}
+
 class BodyTrackerTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -349,34 +380,8 @@ TEST_F(BodyTrackerTest, TorsoTurnTurnsTheShoulderLine) {
     BodyTracker tracker(Camera640(), options);
     BodyState state;
     for (int i = 0; i < 5; ++i) {
-      const auto frame = MakeFrame(Camera640(), photo_, Resting(), i + 1);
-      const Pose& t = frame.truth;
-      const detect::StereoCamera camera = Camera640();
-      cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
-      const double z0 = t.head.z() + 0.1, slope = std::tan(yaw);
-      for (int v = 0; v < 480; ++v) {
-        for (int u = 0; u < 640; ++u) {
-          const double k = (u + 0.5 - camera.cx) / camera.focal_px;
-          const double z = (z0 - slope * t.head.x()) / (1.0 - slope * k);  // the plane on this ray
-          const Eigen::Vector3d p = camera.Backproject(u + 0.5, v + 0.5, z);
-          if (std::abs(p.x() - t.head.x()) < 0.23 && p.y() > t.head.y() + 0.1 &&
-              p.y() < t.head.y() + 1.3) {
-            depth_mm.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(1000 * z));
-          }
-        }
-      }
-      const auto paint = [&](const Eigen::Vector3d& c, double w, double h) {
-        PaintBox(&depth_mm, c, w, h);
-      };
-      paint(t.head, 0.24, 0.24);
-      paint(*t.left_hand, 0.08, 0.10);
-      paint(*t.right_hand, 0.08, 0.10);
-      FrameInput in;
-      in.frame = i;
-      in.time_s = i / 30.0;
-      in.left = frame.left;
-      in.depth_mm = depth_mm;
-      state = tracker.Process(in);
+      state = tracker.Process(
+          TurnedTrunkInput(MakeFrame(Camera640(), photo_, Resting(), i + 1), yaw, i));
     }
     ASSERT_TRUE(state.left_shoulder && state.right_shoulder) << "enabled " << enabled;
     const Eigen::Vector3d line = *state.left_shoulder - *state.right_shoulder;
@@ -404,30 +409,8 @@ TEST_F(BodyTrackerTest, TorsoTurnIsHeldWhileAHandIsRaised) {
       const double s = std::clamp((i - 5) / 4.0, 0.0, 1.0);
       Pose pose = rest;
       pose.right_hand = (1.0 - s) * *rest.right_hand + s * *raised.right_hand;
-      const auto frame = MakeFrame(camera, photo_, pose, i + 1);
       const double yaw = (i <= 5 ? 25.0 : -15.0) * M_PI / 180.0;
-      cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(4500));
-      const double z0 = pose.head.z() + 0.1, slope = std::tan(yaw);
-      for (int v = 0; v < 480; ++v) {
-        for (int u = 0; u < 640; ++u) {
-          const double k = (u + 0.5 - camera.cx) / camera.focal_px;
-          const double z = (z0 - slope * pose.head.x()) / (1.0 - slope * k);
-          const Eigen::Vector3d p = camera.Backproject(u + 0.5, v + 0.5, z);
-          if (std::abs(p.x() - pose.head.x()) < 0.23 && p.y() > pose.head.y() + 0.1 &&
-              p.y() < pose.head.y() + 1.3) {
-            depth_mm.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(1000 * z));
-          }
-        }
-      }
-      PaintBox(&depth_mm, pose.head, 0.24, 0.24);
-      PaintBox(&depth_mm, *pose.left_hand, 0.08, 0.10);
-      PaintBox(&depth_mm, *pose.right_hand, 0.08, 0.10);
-      FrameInput in;
-      in.frame = i;
-      in.time_s = i / 30.0;
-      in.left = frame.left;
-      in.depth_mm = depth_mm;
-      return in;
+      return TurnedTrunkInput(MakeFrame(camera, photo_, pose, i + 1), yaw, i);
     };
     for (int i = 0; i < 13; ++i) tracker.Process(input(i));
     const BodyState state = tracker.Process(input(13));
