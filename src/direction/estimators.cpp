@@ -18,6 +18,12 @@ bool EstimatorOptions::IsValid(std::string* why) const {
   if (!(arm_length_m > 0.0 && std::isfinite(arm_length_m))) return fail("arm_length_m must be > 0");
   if (!shoulder_offset_m.allFinite()) return fail("shoulder_offset_m must be finite");
   if (!(min_ray_length_m >= 0.0)) return fail("min_ray_length_m must be >= 0");
+  if (!(small_max_upper_arm_deg >= 0.0 && small_max_upper_arm_deg <= 180.0))
+    return fail("small_max_upper_arm_deg must be in [0, 180]");
+  if (!(small_min_bend_deg >= 0.0 && small_min_bend_deg <= 180.0))
+    return fail("small_min_bend_deg must be in [0, 180]");
+  if (!(small_min_forearm_elevation_deg >= -90.0 && small_min_forearm_elevation_deg <= 90.0))
+    return fail("small_min_forearm_elevation_deg must be in [-90, 90]");
   return true;
 }
 
@@ -79,6 +85,15 @@ class Base : public DirectionEstimator {
   static const std::optional<Eigen::Vector3d>& BodyHead(const DirectionInput& in) {
     return in.body_head ? in.body_head : in.parts.head;
   }
+  // Paper 4.1: the head through the hand moved onto the arm's sphere around the shoulder (eq. 2).
+  std::optional<Ray> ProjectionLine(const DirectionInput& in) const {
+    const Hand side = SideOf(in, options_);
+    const auto shoulder = ShoulderOf(in.parts, side, options_);
+    const auto& hand = in.parts.Hand(side);
+    if (!shoulder || !hand) return std::nullopt;
+    const double radius = in.arm_length_m.value_or(options_.arm_length_m);
+    return Line(BodyHead(in), ProjectOntoHemisphere(*shoulder, *hand, radius));
+  }
   std::string_view name_;
   EstimatorOptions options_;
 };
@@ -113,12 +128,35 @@ class Projection final : public Base {
  public:
   using Base::Base;
   std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    return ProjectionLine(in);
+  }
+};
+
+// elbow_hand for an arm in a small gesture's posture, projection otherwise (EstimatorOptions).
+// The forearm is kept off the floor: from elbow height a forearm aimed down meets it at a
+// grazing angle that magnifies the elbow's error (docs/direction.md).
+class ForearmProjection final : public Base {
+ public:
+  using Base::Base;
+  std::optional<Ray> Estimate(const DirectionInput& in) const override {
+    if (auto forearm = SmallGestureForearm(in)) return forearm;
+    return ProjectionLine(in);
+  }
+
+ private:
+  std::optional<Ray> SmallGestureForearm(const DirectionInput& in) const {
     const Hand side = SideOf(in, options_);
     const auto shoulder = ShoulderOf(in.parts, side, options_);
+    const auto& elbow = in.parts.Elbow(side);
     const auto& hand = in.parts.Hand(side);
-    if (!shoulder || !hand) return std::nullopt;
-    const double radius = in.arm_length_m.value_or(options_.arm_length_m);
-    return Line(BodyHead(in), ProjectOntoHemisphere(*shoulder, *hand, radius));  // eq. 2
+    if (!shoulder || !elbow || !hand) return std::nullopt;
+    const Eigen::Vector3d down = in.down_camera.value_or(Eigen::Vector3d::UnitY()).normalized();
+    const Eigen::Vector3d upper = *elbow - *shoulder, forearm = *hand - *elbow;
+    if (!(upper.norm() > 1e-9 && forearm.norm() > 1e-9)) return std::nullopt;
+    const bool small = AngleDeg(upper, down) <= options_.small_max_upper_arm_deg &&
+                       AngleDeg(upper, forearm) > options_.small_min_bend_deg &&
+                       AngleDeg(forearm, down) - 90.0 >= options_.small_min_forearm_elevation_deg;
+    return small ? Line(elbow, hand) : std::nullopt;
   }
 };
 
@@ -134,8 +172,9 @@ class Hmm final : public Base {
   bool posterior_;
 };
 
-constexpr std::array<std::string_view, 6> kNames = {"head_hand",  "shoulder_hand", "elbow_hand",
-                                                    "projection", "hmm",           "hmm_posterior"};
+constexpr std::array<std::string_view, 7> kNames = {
+    "head_hand", "shoulder_hand", "elbow_hand",        "projection",
+    "hmm",       "hmm_posterior", "forearm_projection"};
 
 }  // namespace
 
@@ -151,6 +190,7 @@ std::unique_ptr<DirectionEstimator> MakeEstimator(std::string_view name,
   if (name == kNames[3]) return std::make_unique<Projection>(kNames[3], options);
   if (name == kNames[4]) return std::make_unique<Hmm>(kNames[4], options, false);
   if (name == kNames[5]) return std::make_unique<Hmm>(kNames[5], options, true);
+  if (name == kNames[6]) return std::make_unique<ForearmProjection>(kNames[6], options);
   std::string known;
   for (auto n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);
   throw std::invalid_argument("unknown direction estimator '" + std::string(name) +

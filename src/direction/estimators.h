@@ -38,6 +38,16 @@ struct EstimatorOptions {
   /// A ray needs its two defining points at least this far apart, metres.
   double min_ray_length_m = 0.05;
 
+  /// `forearm_projection` takes the forearm line (elbow -> hand) when the arm has a small
+  /// gesture's posture (the paper's introduction: "a person moves only a forearm and hand"): the
+  /// upper arm (shoulder -> elbow) within `small_max_upper_arm_deg` of hanging, the elbow bent by
+  /// more than `small_min_bend_deg` (upper arm against forearm), and the forearm aimed at least
+  /// `small_min_forearm_elevation_deg` above the horizontal; else `projection`'s ray. Degrees;
+  /// chosen on the 12 seed-1 rendered takes, checked on 12 other people (docs/direction.md).
+  double small_max_upper_arm_deg = 75.0;
+  double small_min_bend_deg = 25.0;
+  double small_min_forearm_elevation_deg = 0.0;
+
   /// false with a message when a value is out of range.
   bool IsValid(std::string* why = nullptr) const;
 };
@@ -57,6 +67,9 @@ struct DirectionInput {
   /// frame, metres: the origin of `projection`, `hmm` and `hmm_posterior` when given (their
   /// shoulders and mapped hands were placed from it). The baselines keep parts.head.
   std::optional<Eigen::Vector3d> body_head;
+  /// Unit gravity direction in the camera frame (minus the scene's floor normal); nullopt: the
+  /// camera's +y, a level camera. Only `forearm_projection` needs it.
+  std::optional<Eigen::Vector3d> down_camera;
 };
 
 /// The hand that is most extended (farthest from its shoulder, else from the head); kNone when

@@ -25,9 +25,13 @@ std::span<const YamlField<RecognizerOptions>> FieldsOf(const RecognizerOptions&)
 std::span<const YamlField<direction::EstimatorOptions>> FieldsOf(
     const direction::EstimatorOptions&) {
   using S = direction::EstimatorOptions;
-  static const YamlField<S> fields[] = {
-      POINTING_YAML_FIELD(S, arm_length_m), POINTING_YAML_FIELD(S, estimate_shoulder),
-      POINTING_YAML_FIELD(S, shoulder_offset_m), POINTING_YAML_FIELD(S, min_ray_length_m)};
+  static const YamlField<S> fields[] = {POINTING_YAML_FIELD(S, arm_length_m),
+                                        POINTING_YAML_FIELD(S, estimate_shoulder),
+                                        POINTING_YAML_FIELD(S, shoulder_offset_m),
+                                        POINTING_YAML_FIELD(S, min_ray_length_m),
+                                        POINTING_YAML_FIELD(S, small_max_upper_arm_deg),
+                                        POINTING_YAML_FIELD(S, small_min_bend_deg),
+                                        POINTING_YAML_FIELD(S, small_min_forearm_elevation_deg)};
   return fields;
 }
 

@@ -130,7 +130,7 @@ bool EvaluateTake(const dataset::Take& take, const dataset::Scene& scene,
     if (it == label_of.end() || it->second->phase != Phase::kPointTo) continue;
     const dataset::LabelRow& label = *it->second;
     const direction::DirectionInput in =
-        MakeDirectionInput(row, estimate, options.recognizer.estimators);
+        MakeDirectionInput(row, estimate, options.recognizer.estimators, &scene);
     for (const auto& [name, estimator] : estimators) {
       EstimatorScores& s = report.estimators[name];
       const auto ray = estimator->Estimate(in);

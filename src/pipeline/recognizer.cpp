@@ -21,7 +21,7 @@ PhaseEstimate LabelPhaseProvider::Step(const dataset::TrackRow& row) {
 
 RecognizerOptions OnboardRecognizerOptions() {
   RecognizerOptions options;
-  options.estimator = "projection";
+  options.estimator = "forearm_projection";
   return options;
 }
 
@@ -71,8 +71,10 @@ Recognizer::Recognizer(dataset::Scene scene, std::unique_ptr<PhaseProvider> prov
 
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const PhaseEstimate& estimate,
-                                             const direction::EstimatorOptions& options) {
+                                             const direction::EstimatorOptions& options,
+                                             const dataset::Scene* scene) {
   direction::DirectionInput in;
+  if (scene) in.down_camera = -scene->floor_normal.normalized();
   in.parts = direction::BodyParts::FromTrackRow(row);
   if (!estimate.shoulder_columns) {
     in.parts.left_shoulder.reset();
@@ -105,7 +107,8 @@ const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
   out.frame = row.frame;
   out.time_s = row.time_s;
   out.estimate = estimate;
-  const direction::DirectionInput in = MakeDirectionInput(row, estimate, options_.estimators);
+  const direction::DirectionInput in =
+      MakeDirectionInput(row, estimate, options_.estimators, &scene_);
   out.pointing_hand = in.pointing_hand;
 
   out.estimator_used.clear();

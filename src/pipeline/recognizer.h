@@ -63,16 +63,18 @@ class LabelPhaseProvider final : public PhaseProvider {
 /// `estimate.shoulder_columns`); the provider's pointing hand, else the most extended one; its
 /// mapped hands, arm length and filtered head as given (also on frames where the cascade carries
 /// the last ray while the hand is not seen); its shoulder for the pointing side when the row has
-/// none there.
+/// none there; gravity from the scene's floor (minus its normal) when `scene` is given.
 direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
                                              const PhaseEstimate& estimate,
-                                             const direction::EstimatorOptions& options);
+                                             const direction::EstimatorOptions& options,
+                                             const dataset::Scene* scene = nullptr);
 
 struct RecognizerOptions {
   /// Direction estimator (direction/estimators.h names). Default `hmm_posterior`: the lowest
-  /// direction error and the highest target-selection rate of the six in the leave-one-subject-out
-  /// evaluation on track-level rows (docs/results.md); `hmm` is the paper's eq. 3. The onboard
-  /// process starts from OnboardRecognizerOptions instead.
+  /// direction error and the highest target-selection rate in the leave-one-subject-out
+  /// evaluation on track-level rows (docs/results.md; those rows carry no elbows, so
+  /// `forearm_projection` is `projection` there); `hmm` is the paper's eq. 3. The onboard process
+  /// starts from OnboardRecognizerOptions instead.
   std::string estimator = "hmm_posterior";
   /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
   std::string fallback_estimator = "head_hand";
@@ -84,9 +86,11 @@ struct RecognizerOptions {
 };
 
 /// The defaults of `pointing-robot`, which always feeds the cascade from the image tracker: the
-/// recognizer's with estimator `projection`, the best of the six on the tracker's own rows
-/// (rendered takes of the 12 simulated subjects through pointing-robot: target-selection rate,
-/// guidance and cursor error; docs/direction.md "Default estimator").
+/// recognizer's with estimator `forearm_projection` (`projection`, but the forearm for a small
+/// gesture's arm). On the tracker's own rows of rendered takes of 24 simulated people it moves
+/// the cursor in more virtual-mouse gestures and makes fewer spurious selections than
+/// `projection`, the best of the other six, at a target-selection rate within 0.01
+/// (docs/direction.md "Default estimator").
 RecognizerOptions OnboardRecognizerOptions();
 
 /// Everything about one processed frame.

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 
 namespace pointing::direction {
 namespace {
@@ -27,7 +30,7 @@ DirectionInput RandomInput(std::mt19937& rng) {
 }
 
 TEST(MakeEstimator, EveryNameIsKnownAndNamed) {
-  ASSERT_EQ(EstimatorNames().size(), 6u);
+  ASSERT_EQ(EstimatorNames().size(), 7u);
   for (std::string_view name : EstimatorNames()) {
     auto e = MakeEstimator(name);
     ASSERT_TRUE(e);
@@ -133,6 +136,93 @@ TEST(DirectionEstimator, ShoulderEstimationCanBeSwitchedOff) {
   o.estimate_shoulder = false;
   EXPECT_FALSE(MakeEstimator("shoulder_hand", o)->Estimate(in));
   EXPECT_FALSE(MakeEstimator("projection", o)->Estimate(in));
+}
+
+// A right arm of a person facing a level camera (x right, y down, z away): the upper arm
+// `upper_deg` from hanging towards the camera, the forearm `forearm_deg` above the horizontal.
+DirectionInput ArmInput(double upper_deg, double forearm_deg) {
+  const double kDeg = M_PI / 180.0;
+  const Eigen::Vector3d down(0, 1, 0), towards_camera(0, 0, -1);
+  DirectionInput in;
+  in.parts.head = Eigen::Vector3d(0.0, -0.3, 2.5);
+  in.parts.right_shoulder = *in.parts.head + Eigen::Vector3d(-0.17, 0.2, 0.08);
+  in.parts.right_elbow =
+      *in.parts.right_shoulder +
+      0.3 * (std::cos(upper_deg * kDeg) * down + std::sin(upper_deg * kDeg) * towards_camera);
+  in.parts.right_hand =
+      *in.parts.right_elbow +
+      0.28 * (std::cos(forearm_deg * kDeg) * towards_camera - std::sin(forearm_deg * kDeg) * down);
+  in.pointing_hand = Hand::kRight;
+  return in;
+}
+
+bool SameRay(const std::optional<Ray>& a, const std::optional<Ray>& b) {
+  return a && b && (a->origin - b->origin).norm() < 1e-12 &&
+         (a->direction - b->direction).norm() < 1e-12;
+}
+
+TEST(ForearmProjection, TakesTheForearmOfABentLowArmAimedAboveTheHorizontal) {
+  // Upper arm 40 deg from hanging, forearm 10 deg up: bent by 60 deg (sin(40 - 10) = cos 60).
+  const DirectionInput in = ArmInput(40, 10);
+  const auto ray = MakeEstimator("forearm_projection")->Estimate(in);
+  EXPECT_TRUE(SameRay(ray, MakeEstimator("elbow_hand")->Estimate(in)));
+  EXPECT_LT((ray->origin - *in.parts.right_elbow).norm(), 1e-12);
+}
+
+TEST(ForearmProjection, OtherArmsGetTheProjection) {
+  const auto fp = MakeEstimator("forearm_projection");
+  const auto projection = MakeEstimator("projection");
+  // Straight (bend 0), the upper arm raised 80 deg (bend 40), the forearm 20 deg below the
+  // horizontal (bend 30): none is a small gesture's forearm.
+  for (const auto& [upper, forearm] : {std::pair{40.0, -50.0}, {80.0, 40.0}, {40.0, -20.0}}) {
+    const DirectionInput in = ArmInput(upper, forearm);
+    EXPECT_TRUE(SameRay(fp->Estimate(in), projection->Estimate(in))) << upper << " " << forearm;
+    EXPECT_FALSE(SameRay(fp->Estimate(in), MakeEstimator("elbow_hand")->Estimate(in)));
+  }
+  DirectionInput no_elbow = ArmInput(40, 10);
+  no_elbow.parts.right_elbow.reset();
+  EXPECT_TRUE(SameRay(fp->Estimate(no_elbow), projection->Estimate(no_elbow)));
+  // The thresholds are options: a forearm down to 30 deg below the horizontal, an upper arm up
+  // to 85 deg.
+  EstimatorOptions o;
+  o.small_min_forearm_elevation_deg = -30;
+  o.small_max_upper_arm_deg = 85;
+  for (const auto& [upper, forearm] : {std::pair{80.0, 40.0}, {40.0, -20.0}}) {
+    const DirectionInput in = ArmInput(upper, forearm);
+    EXPECT_TRUE(SameRay(MakeEstimator("forearm_projection", o)->Estimate(in),
+                        MakeEstimator("elbow_hand")->Estimate(in)));
+  }
+  o = {};
+  o.small_min_bend_deg = 70;  // the 60 deg bend of the small gesture no longer counts
+  const DirectionInput small = ArmInput(40, 10);
+  EXPECT_TRUE(SameRay(MakeEstimator("forearm_projection", o)->Estimate(small),
+                      projection->Estimate(small)));
+}
+
+// The horizontal is the scene's: a camera pitched down by 30 deg sees the forearm 10 deg above
+// the horizontal 20 deg below its own x-z plane.
+TEST(ForearmProjection, TheHorizontalComesFromTheGivenGravity) {
+  const Eigen::Matrix3d R_camera_level =
+      Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  DirectionInput in = ArmInput(40, 10);
+  for (auto* part :
+       {&in.parts.head, &in.parts.right_shoulder, &in.parts.right_elbow, &in.parts.right_hand})
+    **part = R_camera_level * **part;
+  ASSERT_GT((*in.parts.right_hand - *in.parts.right_elbow).y(), 0.0);  // "down" in the image
+  const auto fp = MakeEstimator("forearm_projection");
+  EXPECT_TRUE(SameRay(fp->Estimate(in), MakeEstimator("projection")->Estimate(in)));
+  in.down_camera = R_camera_level * Eigen::Vector3d::UnitY();
+  EXPECT_TRUE(SameRay(fp->Estimate(in), MakeEstimator("elbow_hand")->Estimate(in)));
+}
+
+TEST(ForearmProjection, InvalidThresholdsThrow) {
+  for (auto set : {+[](EstimatorOptions& o) { o.small_max_upper_arm_deg = -1; },
+                   +[](EstimatorOptions& o) { o.small_min_bend_deg = 200; },
+                   +[](EstimatorOptions& o) { o.small_min_forearm_elevation_deg = 95; }}) {
+    EstimatorOptions o;
+    set(o);
+    EXPECT_THROW(MakeEstimator("forearm_projection", o), std::invalid_argument);
+  }
 }
 
 TEST(ShoulderOf, EstimatedRightShoulderIsAtCameraMinusX) {

@@ -140,7 +140,8 @@ TEST(Report, JsonHasExactlyTheIssueKeys) {
   ASSERT_EQ(j["confusion"].size(), 3u);
   for (const auto& row : j["confusion"]) EXPECT_EQ(row.size(), 3u);
   const std::set<std::string> estimators = {
-      "hmm", "hmm_posterior", "head_hand", "shoulder_hand", "elbow_hand", "projection", "default"};
+      "hmm",        "hmm_posterior", "head_hand",          "shoulder_hand",
+      "elbow_hand", "projection",    "forearm_projection", "default"};
   for (const char* key : {"direction_error_deg", "direction_error_eq10_deg"}) {
     std::set<std::string> scales;
     for (const auto& [scale, per] : j[key].items()) {

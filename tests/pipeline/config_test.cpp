@@ -60,12 +60,12 @@ TEST_F(ConfigFile, ToolOptionsTakeTheFileThenTheEstimator) {
 // pointing-robot's defaults: a config file without `estimator` keeps the onboard one.
 TEST_F(ConfigFile, OnboardDefaultsUnderTheFileAndTheEstimator) {
   const RecognizerOptions onboard = OnboardRecognizerOptions();
-  EXPECT_EQ(onboard.estimator, "projection");
+  EXPECT_EQ(onboard.estimator, "forearm_projection");
   EXPECT_TRUE(onboard.IsValid());
   EXPECT_EQ(ToYaml(ToolRecognizerOptions("", "", onboard)), ToYaml(onboard));
   const std::string file = Write("task: {angular_tolerance_deg: 3}\n").string();
   const RecognizerOptions from_file = ToolRecognizerOptions(file, "", onboard);
-  EXPECT_EQ(from_file.estimator, "projection");
+  EXPECT_EQ(from_file.estimator, "forearm_projection");
   EXPECT_DOUBLE_EQ(from_file.task.angular_tolerance_deg, 3.0);
   EXPECT_EQ(ToolRecognizerOptions(file, "hmm", onboard).estimator, "hmm");
   EXPECT_EQ(ToolRecognizerOptions(Write("estimator: head_hand\n").string(), "", onboard).estimator,

@@ -51,8 +51,8 @@ TEST(PointingRecognize, EvaluateWritesTheSameScoresToAFileAsToStdout) {
   ASSERT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
   const nlohmann::json scores = nlohmann::json::parse(Slurp(file));
   EXPECT_EQ(scores, nlohmann::json::parse(to_stdout.out));
-  for (const char* e :
-       {"head_hand", "shoulder_hand", "elbow_hand", "projection", "hmm", "hmm_posterior"})
+  for (const char* e : {"head_hand", "shoulder_hand", "elbow_hand", "projection", "hmm",
+                        "hmm_posterior", "forearm_projection"})
     EXPECT_TRUE(scores["estimators"].contains(e)) << e;
 }
 

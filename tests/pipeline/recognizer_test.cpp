@@ -48,6 +48,15 @@ TEST(MakeDirectionInput, TakesTheCascadesEstimateAndFillsOnlyTheMissingPointingS
   EXPECT_TRUE(in.body_head->isApprox(*estimate.head_camera));
   EXPECT_TRUE(in.parts.head->isApprox(*row.head));  // the baselines keep the tracked head
   EXPECT_DOUBLE_EQ(*in.arm_length_m, 0.66);
+  EXPECT_FALSE(in.down_camera);  // no scene: the estimators take a level camera
+
+  // Gravity is minus the scene's floor normal (a camera pitched down sees the floor's normal
+  // tilted towards it).
+  dataset::Scene scene;
+  scene.floor_normal = Eigen::Vector3d(0, -0.8, -0.6);
+  ASSERT_TRUE(MakeDirectionInput(row, estimate, options, &scene).down_camera);
+  EXPECT_TRUE(MakeDirectionInput(row, estimate, options, &scene)
+                  .down_camera->isApprox(Eigen::Vector3d(0, 0.8, 0.6)));
 
   // The cascade's hand wins over extension; its shoulder goes to that side only.
   estimate.pointing_hand = Hand::kLeft;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # src/pipeline/tools/evaluate-rendered.sh on the shipped sample: one run writes the scores and a
-# row per estimator; --seeds repeats the run per tracker seed (each seed's run is the single run
+# row per estimator (seven); --seeds repeats the run per tracker seed (each seed's run is the single run
 # with --seed N) and its table gives the mean of the seeds; a --config reaches the scoring as well
 # as the robot; bad --seeds are refused with exit 2.
 #   evaluate_rendered_test.sh BUILD_DIR SOURCE_DIR
@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 bash "$script" "$build" "$sample" "$work/one" --seed 2 > "$work/one.md" 2> "$work/log" ||
   fail "script failed: $(cat "$work/log")"
 [ -f "$work/one/frames.json" ] && [ -f "$work/one/s01/take01/events.jsonl" ] || fail "no scores written"
-[ "$(grep -c '^| `' "$work/one.md")" -eq 6 ] || fail "not six estimator rows: $(cat "$work/one.md")"
+[ "$(grep -c '^| `' "$work/one.md")" -eq 7 ] || fail "not seven estimator rows: $(cat "$work/one.md")"
 # The robot's own phase events are scored too (phase_events.py), with the take's 262 frames.
 grep -q "^Phases (.* against labels.csv): right on 0\.[0-9]* of 262 frames; recall non_gesture" \
   "$work/one.md" || fail "no phase line: $(tail -n 1 "$work/one.md")"

@@ -128,7 +128,7 @@ TakeRecord EvaluateTake(const dataset::Dataset& data, const dataset::Take& take,
     f.log_likelihoods = estimate.log_likelihoods;
 
     direction::DirectionInput input =
-        pipeline::MakeDirectionInput(row, estimate, options.estimators);
+        pipeline::MakeDirectionInput(row, estimate, options.estimators, &scene);
     if (options.oracle_hand && label.hand != dataset::Hand::kNone) input.pointing_hand = label.hand;
     for (int e = 0; e < kEstimatorCount; ++e) f.rays[e] = estimators[e]->Estimate(input);
 

@@ -26,8 +26,9 @@ namespace pointing::eval {
 
 /// The direction estimators the report scores, in report order (names of src/direction), and
 /// the extra key `default` (whichever of them EvalOptions::default_estimator names).
-inline constexpr std::array<std::string_view, 6> kEstimators = {
-    "hmm", "hmm_posterior", "head_hand", "shoulder_hand", "elbow_hand", "projection"};
+inline constexpr std::array<std::string_view, 7> kEstimators = {
+    "hmm",        "hmm_posterior", "head_hand",         "shoulder_hand",
+    "elbow_hand", "projection",    "forearm_projection"};
 inline constexpr int kEstimatorCount = static_cast<int>(kEstimators.size());
 /// Index of `name` in kEstimators, or -1.
 int EstimatorIndex(std::string_view name);

@@ -27,7 +27,7 @@ usage() {
 [ $# -ge 3 ] || usage
 build=$1 data=$2 out=$3
 shift 3
-estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior"
+estimators="head_hand shoulder_hand elbow_hand projection hmm hmm_posterior forearm_projection"
 for a in "${@:2}"; do
   [ "$a" != "--seeds" ] || { echo "$0: --seeds must come once, right after OUT_DIR" >&2; exit 2; }
 done

@@ -164,7 +164,7 @@ int Run(int argc, char** argv) {
     ("config", po::value<std::string>(),
      "YAML onto the recognizer options and, under `tracker:`, the tracker's (see --print-config)")
     ("estimator", po::value<std::string>(),
-     "direction estimator (overrides the config; default projection, docs/direction.md)")
+     "direction estimator (overrides the config; default forearm_projection, docs/direction.md)")
     ("events", po::value<std::string>()->default_value("stdout"), "stdout | FILE | udp://HOST:PORT")
     ("frames", po::value<std::int64_t>()->default_value(0), "stop after N frames (0: all)")
     ("realtime", po::value<int>()->default_value(0),
