@@ -8,6 +8,8 @@
 //                  hemisphere of radius = arm length, then head -> projected hand
 //   hmm            head -> the stage-1 HMM's mapped hand mu(q_t) (paper eq. 3)
 //   hmm_posterior  head -> the stage-1 posterior-weighted mapped hand
+//   forearm_projection  elbow -> hand for an arm in a small gesture's posture, else projection
+//                  (EstimatorOptions::small_*)
 // The HMM estimators take the mapped hand as input (DirectionInput), so this module does not
 // depend on src/hmm.
 #pragma once
