@@ -181,6 +181,8 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
                  "SimilarityOptions::raised_confidence_factor must be in (0, 1]");
   POINTING_CHECK(options.redetection.confirm_frames >= 0,
                  "redetection.confirm_frames must be >= 0");
+  POINTING_CHECK(options.redetection.max_tracked_reach_m >= 0.0,
+                 "redetection.max_tracked_reach_m must be >= 0");
   std::string why;
   POINTING_CHECK(options.elbows.IsValid(&why), "ElbowOptions: " + why);
   POINTING_CHECK(options.torso.IsValid(&why), "TorsoOptions: " + why);
@@ -850,6 +852,25 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       const bool merged = face.tracked && (hand.estimate - face.estimate).norm() < face.repulsion_m;
       if (merged) {
         spdlog::debug("frame {}: hand {} merged with the face", input.frame, i);
+        hand.tracked = false;
+        hand.has_previous = false;
+        ++summary_.failures;
+        lost_now[i] = true;
+      }
+    }
+    // Out of reach (HandRedetectionOptions::max_tracked_reach_m): the detection gate's shoulders.
+    if (options_.redetection.max_tracked_reach_m > 0.0 && m.parts[kHead].tracked) {
+      const auto pair =
+          Shoulders(m.parts[kHead].estimate, options_.shoulders.drop_m, options_.shoulders,
+                    m.shoulder_half_width_m, options_.hands.person_faces_camera);
+      for (int i : {kLeft, kRight}) {
+        Part& hand = m.parts[i];
+        if (!hand.tracked || lost_now[i]) continue;
+        const double reach = options_.redetection.max_tracked_reach_m;
+        if ((hand.estimate - pair.first).norm() <= reach ||
+            (hand.estimate - pair.second).norm() <= reach)
+          continue;
+        spdlog::debug("frame {}: hand {} out of reach", input.frame, i);
         hand.tracked = false;
         hand.has_previous = false;
         ++summary_.failures;

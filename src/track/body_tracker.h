@@ -120,6 +120,10 @@ struct HandRedetectionOptions {
   /// centroid (upper arm + forearm + half the hand = 0.386 H after Drillis and Contini, 0.75 m
   /// at H = 1.95 m) plus the error of a shoulder placed from the face, metres.
   double max_reach_m = 0.9;
+  /// A tracked hand farther than this from both shoulders is lost and looked for again: on
+  /// skin-coloured background without measured depth a filter's likelihood (skin x 0.2) stays
+  /// above the bar while it wanders off. Metres; 0 = never.
+  double max_tracked_reach_m = 1.3;
   /// Hands are in front of or beside the body: a blob whose measured depth lies more than this
   /// behind the face is background seen past the body (floor, wall), metres.
   double max_behind_face_m = 0.4;

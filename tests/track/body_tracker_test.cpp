@@ -335,6 +335,34 @@ TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
   EXPECT_LE(recovered_at - returned_at, 10);
 }
 
+// A skin blob carried 1.4 m from the shoulders towards the camera is followed by the hand's
+// filter, but no hand reaches that far: with HandRedetectionOptions::max_tracked_reach_m the hand
+// is lost and not reported; with 0 it stays on the blob.
+TEST_F(BodyTrackerTest, AHandTrackedOutOfReachIsLost) {
+  const Pose rest = Resting();
+  const Eigen::Vector3d far(-0.28, 0.0, 1.1);  // 1.4-1.5 m from either shoulder
+  for (const double max_reach_m : {1.3, 0.0}) {
+    BodyTrackerOptions options;
+    options.redetection.max_tracked_reach_m = max_reach_m;
+    BodyTracker tracker(Camera640(), options);
+    BodyState state;
+    Pose pose = rest;
+    for (int i = 0; i < 40; ++i) {
+      const double s = std::clamp((i - 5) / 25.0, 0.0, 1.0);  // frames 5-30 carry it away
+      pose.right_hand = (1.0 - s) * *rest.right_hand + s * far;
+      state = tracker.Process(Input(MakeFrame(Camera640(), photo_, pose, i + 1), i));
+      if (std::getenv("POINTING_TEST_VERBOSE")) PrintHands(i, state, pose);
+    }
+    EXPECT_LT(Error(state.left_hand, pose.left_hand), 0.05) << "reach " << max_reach_m;
+    if (max_reach_m > 0.0) {
+      EXPECT_FALSE(state.right_hand.observed()) << state.right_hand.p_camera.transpose();
+      EXPECT_GE(tracker.summary().failures, 1);
+    } else {
+      EXPECT_LT(Error(state.right_hand, pose.right_hand), 0.1);
+    }
+  }
+}
+
 TEST_F(BodyTrackerTest, RgbdDepthImageGivesTheSameTracks) {
   BodyTracker tracker(Camera640());
   for (int i = 0; i < 5; ++i) {
@@ -462,6 +490,12 @@ TEST_F(BodyTrackerTest, WrongImageSizeIsAContractError) {
 TEST(BodyTracker, NegativeDisparitySigmaIsAnInvalidOption) {
   BodyTrackerOptions options;
   options.likelihood.disparity_sigma_px = -0.1;
+  EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
+}
+
+TEST(BodyTracker, NegativeTrackedReachIsAnInvalidOption) {
+  BodyTrackerOptions options;
+  options.redetection.max_tracked_reach_m = -0.5;
   EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
 }
 
