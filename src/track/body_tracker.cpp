@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <span>
 #include <sstream>
+#include <string_view>
 
 #include "common/check.h"
 
@@ -843,38 +844,33 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       m.face_velocity_mps +=
           alpha * (m.parts[kHead].filter.velocity() / frame_dt_s - m.face_velocity_mps);
     }
+    // A tracked hand given up is re-detected.
+    const auto give_up = [&](int i, std::string_view why) {
+      spdlog::debug("frame {}: hand {} {}", input.frame, i, why);
+      m.parts[i].tracked = false;
+      m.parts[i].has_previous = false;
+      ++summary_.failures;
+      lost_now[i] = true;
+    };
     // Merged trackers: a hand whose estimate lies inside the face's sphere follows the face
-    // (repulsion cannot separate coinciding trackers); it is given up and re-detected.
+    // (repulsion cannot separate coinciding trackers).
     for (int i : {kLeft, kRight}) {
-      Part& hand = m.parts[i];
-      if (!hand.tracked) continue;
+      const Part& hand = m.parts[i];
       const Part& face = m.parts[kHead];
-      const bool merged = face.tracked && (hand.estimate - face.estimate).norm() < face.repulsion_m;
-      if (merged) {
-        spdlog::debug("frame {}: hand {} merged with the face", input.frame, i);
-        hand.tracked = false;
-        hand.has_previous = false;
-        ++summary_.failures;
-        lost_now[i] = true;
-      }
+      if (hand.tracked && face.tracked && (hand.estimate - face.estimate).norm() < face.repulsion_m)
+        give_up(i, "merged with the face");
     }
     // Out of reach (HandRedetectionOptions::max_tracked_reach_m): the detection gate's shoulders.
     if (options_.redetection.max_tracked_reach_m > 0.0 && m.parts[kHead].tracked) {
       const auto pair =
           Shoulders(m.parts[kHead].estimate, options_.shoulders.drop_m, options_.shoulders,
                     m.shoulder_half_width_m, options_.hands.person_faces_camera);
+      const double reach = options_.redetection.max_tracked_reach_m;
       for (int i : {kLeft, kRight}) {
-        Part& hand = m.parts[i];
-        if (!hand.tracked || lost_now[i]) continue;
-        const double reach = options_.redetection.max_tracked_reach_m;
-        if ((hand.estimate - pair.first).norm() <= reach ||
-            (hand.estimate - pair.second).norm() <= reach)
-          continue;
-        spdlog::debug("frame {}: hand {} out of reach", input.frame, i);
-        hand.tracked = false;
-        hand.has_previous = false;
-        ++summary_.failures;
-        lost_now[i] = true;
+        const Part& hand = m.parts[i];
+        if (hand.tracked && (hand.estimate - pair.first).norm() > reach &&
+            (hand.estimate - pair.second).norm() > reach)
+          give_up(i, "out of reach");
       }
     }
     // A hand lost near the other one (or two hands on top of each other) may come back as the
