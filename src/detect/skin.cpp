@@ -39,7 +39,7 @@ double GenericSkinShare(const cv::Mat& bgr, const cv::Rect& roi) {
 
 SkinModel::SkinModel(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance,
                      const SkinModelOptions& options)
-    : options_(options) {
+    : options_(options), min_luma_(options.min_luma) {
   SetGaussian(mean_crcb, covariance);
 }
 
@@ -86,7 +86,8 @@ std::optional<SkinModel> SkinModel::FromFace(const cv::Mat& bgr, const cv::Rect&
   return model;
 }
 
-SkinModel::SkinModel(const SkinModelOptions& options) : options_(options) {}
+SkinModel::SkinModel(const SkinModelOptions& options)
+    : options_(options), min_luma_(options.min_luma) {}
 
 bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
   const SkinModelOptions& options = options_;
@@ -102,6 +103,26 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
       cv::Rect(face.x + (face.width - iw) / 2, face.y + (face.height - ih) / 2, iw, ih) &
       cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (inner.area() < options.min_pixels) return false;
+  POINTING_CHECK(options.face_luma_share >= 0.0 && options.face_luma_share <= 1.0,
+                 "SkinModelOptions::face_luma_share must be in [0, 1]");
+  // The dark floor: min_luma, or a share of a dark face's median luma.
+  int min_luma = options.min_luma;
+  if (options.face_luma_share > 0.0) {
+    std::array<int, 256> lumas{};
+    for (int r = inner.y; r < inner.br().y; ++r) {
+      const auto* p = bgr.ptr<cv::Vec3b>(r);
+      for (int c = inner.x; c < inner.br().x; ++c)
+        ++lumas[(77 * p[c][2] + 150 * p[c][1] + 29 * p[c][0]) >> 8];
+    }
+    int below = 0;
+    for (int y = 0; y < std::clamp(options.min_luma, 0, 256); ++y) below += lumas[y];
+    if (below > options.dark_face_fraction * inner.area()) {
+      int median = 0;
+      for (int seen = 0; median < 255 && (seen += lumas[median]) * 2 < inner.area();) ++median;
+      const int share = static_cast<int>(std::lround(options.face_luma_share * median));
+      min_luma = std::min(min_luma, std::max(share, options.dark_face_min_luma));
+    }
+  }
   // The chroma of the usable pixels, visited in the same order on every pass (no pixel list).
   const auto for_each_chroma = [&](const auto& f) {
     for (int r = inner.y; r < inner.br().y; ++r) {
@@ -109,7 +130,7 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
       for (int c = inner.x; c < inner.br().x; ++c) {
         const int b = p[c][0], g = p[c][1], red = p[c][2];
         const int y = (77 * red + 150 * g + 29 * b) >> 8;
-        if (y < options.min_luma || y > options.max_luma) continue;
+        if (y < min_luma || y > options.max_luma) continue;
         int cb = 0;
         const int cr = Chroma(b, red, y, &cb);
         f(cr, cb);
@@ -167,6 +188,7 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
     trim_mean = mean;
     trim_info = cov.inverse();
   }
+  min_luma_ = min_luma;
   SetGaussian(mean, cov);
   const float total = static_cast<float>(usable);
   for (auto& h : histogram) h /= total;
@@ -204,7 +226,7 @@ ChromaHistogram SkinModel::Histogram(const cv::Mat& bgr, const cv::Rect& roi) co
       const int b = p[c][0], g = p[c][1], red = p[c][2];
       const int y = (77 * red + 150 * g + 29 * b) >> 8;
       int bin = 49;
-      if (y >= options_.min_luma && y <= options_.max_luma) {
+      if (y >= min_luma_ && y <= options_.max_luma) {
         int cb = 0;
         const int cr = Chroma(b, red, y, &cb);
         const int i = static_cast<int>(std::floor((cr - mean_.x()) / sd_cr + 3.5));

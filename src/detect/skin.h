@@ -33,6 +33,12 @@ struct SkinModelOptions {
   /// Pixels darker or brighter than this luma carry no reliable chroma and are non-skin.
   int min_luma = 35;
   int max_luma = 250;
+  /// A dark face, more than `dark_face_fraction` of its inner box below min_luma (a dark-skinned
+  /// face in dim light), lowers the floor to `face_luma_share` x the box's median luma, but not
+  /// below `dark_face_min_luma` (there the chroma is quantisation noise). 0: min_luma always.
+  double face_luma_share = 0.5;
+  double dark_face_fraction = 0.25;
+  int dark_face_min_luma = 15;
   /// Fewer usable face pixels than this -> no model.
   int min_pixels = 40;
 };
@@ -67,7 +73,7 @@ class SkinModel {
   /// Skin score 0..255 of a BGR colour (255 exp(-d^2/2), 0 beyond max_distance or bad luma).
   std::uint8_t Score(int b, int g, int r) const {
     const int y = (77 * r + 150 * g + 29 * b) >> 8;
-    if (y < options_.min_luma || y > options_.max_luma) return 0;
+    if (y < min_luma_ || y > options_.max_luma) return 0;
     return lut_[Index(b, r, y)];
   }
   bool IsSkin(int b, int g, int r) const { return Score(b, g, r) >= threshold_; }
@@ -83,6 +89,8 @@ class SkinModel {
 
   const Eigen::Vector2d& mean() const { return mean_; }
   const Eigen::Matrix2d& covariance() const { return covariance_; }
+  /// The dark luma floor in use: options.min_luma, or lower for a dark face (face_luma_share).
+  int min_luma() const { return min_luma_; }
   /// The face histogram the model was fitted to (empty for a model built from mean/covariance).
   const std::vector<float>& face_histogram() const { return face_histogram_; }
 
@@ -107,6 +115,7 @@ class SkinModel {
   Eigen::Matrix2d information_ = Eigen::Matrix2d::Identity();  ///< inverse inflated covariance
   std::vector<std::uint8_t> lut_;                              ///< 256 x 256 over (Cr, Cb)
   std::uint8_t threshold_ = 1;
+  int min_luma_ = 0;  ///< options_.min_luma, or the dark face's floor (Refit)
   std::vector<float> face_histogram_;
   std::vector<float> scratch_histogram_;  ///< Refit's, swapped in on success
 };

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
@@ -11,10 +14,10 @@ namespace {
 const cv::Scalar kSkin(120, 150, 205);  // BGR
 
 // A face-like box: skin with noise, hair on top, two dark eyes, blue background in the corners.
-cv::Mat FaceImage(cv::Rect* face) {
+cv::Mat FaceImage(cv::Rect* face, const cv::Scalar& skin_bgr = kSkin) {
   cv::Mat image(200, 200, CV_8UC3, cv::Scalar(200, 110, 40));
   *face = cv::Rect(50, 40, 100, 120);
-  cv::Mat skin(face->size(), CV_8UC3, kSkin);
+  cv::Mat skin(face->size(), CV_8UC3, skin_bgr);
   cv::Mat noise(face->size(), CV_8UC3);
   cv::RNG rng(5);
   rng.fill(noise, cv::RNG::NORMAL, 0, 6);
@@ -80,6 +83,66 @@ TEST(SkinModel, ClassifiesSkinUnderShadingAndRejectsOtherColours) {
   EXPECT_FALSE(model->IsSkin(60, 160, 60));    // green
   EXPECT_FALSE(model->IsSkin(128, 128, 128));  // grey wall
   EXPECT_FALSE(model->IsSkin(10, 12, 20));     // too dark for chroma
+}
+
+TEST(SkinModel, ADarkFaceLowersTheLumaFloor) {
+  // The darkest skin tone of pointing-sim, rendered in the room's light: BGR (20, 29, 40), luma
+  // 31, wholly below the fixed floor of 35.
+  const cv::Scalar dark_skin(20, 29, 40);
+  cv::Rect face;
+  const cv::Mat image = FaceImage(&face, dark_skin);
+  const cv::Rect cheeks(70, 100, 60, 30);
+  const auto skin_share = [&](const SkinModel& m) {
+    int n = 0;
+    for (int y = cheeks.y; y < cheeks.br().y; ++y)
+      for (int x = cheeks.x; x < cheeks.br().x; ++x) {
+        const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+        n += m.IsSkin(p[0], p[1], p[2]);
+      }
+    return static_cast<double>(n) / cheeks.area();
+  };
+  // With the fixed floor only the noise's brightest pixels count: most of the face is not skin.
+  SkinModelOptions fixed;
+  fixed.face_luma_share = 0.0;
+  const auto fixed_model = SkinModel::FromFace(image, face, fixed);
+  if (fixed_model) {
+    EXPECT_LT(skin_share(*fixed_model), 0.3);
+  }
+  const auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(model.has_value());
+  EXPECT_GT(skin_share(*model), 0.9);
+  // Half the median luma of the inner box (inner_fraction 0.6), from OpenCV's BT.601 grey.
+  cv::Mat grey;
+  cv::cvtColor(image(cv::Rect(70, 64, 60, 72)), grey, cv::COLOR_BGR2GRAY);
+  std::vector<std::uint8_t> lumas(grey.begin<std::uint8_t>(), grey.end<std::uint8_t>());
+  std::nth_element(lumas.begin(), lumas.begin() + lumas.size() / 2, lumas.end());
+  EXPECT_NEAR(model->min_luma(), 0.5 * lumas[lumas.size() / 2], 1.0);
+  EXPECT_LT(model->min_luma(), 20);
+  EXPECT_TRUE(model->IsSkin(20, 29, 40));
+  EXPECT_TRUE(model->IsSkin(17, 25, 34));     // the same skin 15 % darker
+  EXPECT_FALSE(model->IsSkin(200, 110, 40));  // blue shirt
+  EXPECT_FALSE(model->IsSkin(8, 10, 14));     // below the floor
+  // Never below dark_face_min_luma.
+  SkinModelOptions high;
+  high.dark_face_min_luma = 25;
+  const auto clamped = SkinModel::FromFace(image, face, high);
+  ASSERT_TRUE(clamped.has_value());
+  EXPECT_EQ(clamped->min_luma(), 25);
+  // A darker face of which at most dark_face_fraction lies below min_luma keeps min_luma too.
+  const auto darker = SkinModel::FromFace(FaceImage(&face, cv::Scalar(30, 45, 62)), face);
+  ASSERT_TRUE(darker.has_value());
+  EXPECT_EQ(darker->min_luma(), 35);
+  SkinModelOptions any;
+  any.dark_face_fraction = 0.0;
+  const auto lowered = SkinModel::FromFace(FaceImage(&face, cv::Scalar(30, 45, 62)), face, any);
+  ASSERT_TRUE(lowered.has_value());
+  EXPECT_LT(lowered->min_luma(), 35);
+  // A light face keeps min_luma: BGR (0, 17, 77), luma 33, has nearly its chroma but is not skin.
+  const auto light = SkinModel::FromFace(FaceImage(&face), face);
+  ASSERT_TRUE(light.has_value());
+  EXPECT_EQ(light->min_luma(), 35);
+  ASSERT_LE(light->Distance2(0, 17, 77), 9.0);
+  EXPECT_EQ(light->Score(0, 17, 77), 0);
 }
 
 TEST(SkinModel, ClassifyMatchesPerPixelScore) {

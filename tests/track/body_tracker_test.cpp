@@ -499,6 +499,18 @@ TEST(BodyTracker, NegativeTrackedReachIsAnInvalidOption) {
   EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
 }
 
+TEST(BodyTracker, DarkFaceLumaOptionsOutOfRangeAreInvalid) {
+  BodyTrackerOptions options;
+  options.skin.face_luma_share = 1.5;
+  EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
+  options = {};
+  options.skin.dark_face_fraction = -0.1;
+  EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
+  options = {};
+  options.skin.dark_face_min_luma = -1;
+  EXPECT_THROW(BodyTracker(Camera640(), options), std::invalid_argument);
+}
+
 TEST(ToTrackRow, NotObservedPartsAreEmpty) {
   BodyState state;
   state.frame = 7;

@@ -50,6 +50,7 @@ BodyTrackerOptions NonDefault() {
   o.face.min_neighbors = 5;
   o.skin.max_distance = 2.75;
   o.skin.min_luma = 20;
+  o.skin.face_luma_share = 0.4;
   o.person.floor_normal = {0.0, -0.8, -0.6};
   o.hands.floor_margin_m = 0.07;
   o.hands.person_faces_camera = false;
@@ -88,6 +89,7 @@ TEST_F(TrackerConfig, PrintedOptionsReadBackUnchanged) {
   EXPECT_EQ(back.face.min_neighbors, 5);
   EXPECT_DOUBLE_EQ(back.skin.max_distance, 2.75);
   EXPECT_EQ(back.skin.min_luma, 20);
+  EXPECT_DOUBLE_EQ(back.skin.face_luma_share, 0.4);
   EXPECT_EQ(back.person.floor_normal, Eigen::Vector3d(0.0, -0.8, -0.6));
   EXPECT_DOUBLE_EQ(back.hands.floor_margin_m, 0.07);
   EXPECT_FALSE(back.hands.person_faces_camera);
