@@ -224,6 +224,13 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> Shoulders(const Eigen::Vector3d& fac
   return TurnedShoulders(centre, yaw_rad, half_width_m, faces_camera);
 }
 
+/// p is farther than reach_m from both shoulders of the pair: no hand can be there.
+bool BeyondReachOfBoth(const Eigen::Vector3d& p,
+                       const std::pair<Eigen::Vector3d, Eigen::Vector3d>& shoulders,
+                       double reach_m) {
+  return (p - shoulders.first).norm() > reach_m && (p - shoulders.second).norm() > reach_m;
+}
+
 /// The person's left, a horizontal unit vector in the camera frame: facing the camera centre
 /// (the paper's side rule), or facing where they walk while the face moves across the view.
 Eigen::Vector3d PersonLeft(const Eigen::Vector3d& face, const Eigen::Vector3d& velocity_mps,
@@ -499,10 +506,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       if ((b.p_camera - face).norm() < m.parts[kHead].repulsion_m) return "the face";
       if (b.depth_measured && b.p_camera.z() > face.z() + ro.max_behind_face_m)
         return "behind the face";
-      if ((b.p_camera - shoulder[kLeft]).norm() > ro.max_reach_m &&
-          (b.p_camera - shoulder[kRight]).norm() > ro.max_reach_m) {
-        return "out of reach";
-      }
+      if (BeyondReachOfBoth(b.p_camera, shoulder_pair, ro.max_reach_m)) return "out of reach";
       return nullptr;
     };
     std::erase_if(blobs, [&](const detect::HandBlob& b) {
@@ -873,8 +877,7 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       const double reach = options_.redetection.max_tracked_reach_m;
       for (int i : {kLeft, kRight}) {
         const Part& hand = m.parts[i];
-        if (hand.tracked && (hand.estimate - pair.first).norm() > reach &&
-            (hand.estimate - pair.second).norm() > reach)
+        if (hand.tracked && BeyondReachOfBoth(hand.estimate, pair, reach))
           give_up(i, "out of reach");
       }
     }
