@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "dataset/io.h"
@@ -23,6 +25,11 @@ int RunTrack(const std::string& arguments, const fs::path& err) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 TEST(PointingTrack, WritesOneRowPerFrame) {
   const testing::ScratchDir dir;
   ASSERT_EQ(RunTrack("--frames 5 --out " + (dir / "out").string(), dir / "err.txt"), 0);
@@ -37,6 +44,32 @@ TEST(PointingTrack, BadArgumentsExitWithTwoBeforeTracking) {
   // --out naming a file, not a folder.
   const fs::path file = dir.Write("a_file", "x");
   EXPECT_EQ(RunTrack("--frames 5 --out " + file.string(), dir / "err.txt"), 2);
+}
+
+TEST(PointingTrack, ConfigReachesTheTrackerAndSeedOverridesIt) {
+  // The particle filters' seed from the config gives the rows of --seed; --seed beats the config.
+  const testing::ScratchDir dir;
+  const fs::path config = dir.Write("config.yml", "tracker:\n  seed: 7\n");
+  const auto run = [&](const std::string& args, const std::string& out) {
+    EXPECT_EQ(RunTrack("--frames 12 " + args + " --out " + (dir / out).string(), dir / "err.txt"),
+              0);
+    return ReadFile(dir / out / "tracks.csv");
+  };
+  const std::string seed1 = run("", "a"), seed7 = run("--seed 7", "b");
+  ASSERT_NE(seed1, seed7);
+  EXPECT_EQ(run("--config " + config.string(), "c"), seed7);
+  EXPECT_EQ(run("--config " + config.string() + " --seed 1", "d"), seed1);
+}
+
+TEST(PointingTrack, BadConfigExitsWithTwoNamingTheKey) {
+  const testing::ScratchDir dir;
+  const fs::path config = dir.Write("config.yml", "tracker:\n  skin:\n    min_lumaa: 20\n");
+  EXPECT_EQ(RunTrack("--frames 5 --config " + config.string() + " --out " + (dir / "out").string(),
+                     dir / "err.txt"),
+            2);
+  const std::string err = ReadFile(dir / "err.txt");
+  EXPECT_NE(err.find("tracker.skin.min_lumaa"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "tracks.csv"));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // JSON on stdout.
 //
 //   pointing-track --source recording:TAKE_DIR --out OUT_TAKE [--truth TAKE_DIR/tracks_gt.csv]
+//                  [--config FILE (its `tracker:` section, as pointing-robot's)]
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <algorithm>
@@ -26,6 +27,7 @@
 #include "common/stats.h"
 #include "dataset/io.h"
 #include "track/body_tracker.h"
+#include "track/config.h"
 
 namespace po = boost::program_options;
 using pointing::dataset::TrackRow;
@@ -54,9 +56,8 @@ nlohmann::json Report(const Errors& e) {
 }
 
 int Run(int argc, char** argv) {
-  std::string source_uri, out_dir, calibration_path, truth_path, cascade, masks_dir;
+  std::string source_uri, out_dir, calibration_path, truth_path, cascade, masks_dir, config_path;
   std::int64_t max_frames = 0;
-  std::uint64_t seed = 1;
   bool verbose = false;
   po::options_description desc("pointing-track options");
   desc.add_options()("help,h", "show this help")(
@@ -70,7 +71,11 @@ int Run(int argc, char** argv) {
       "folder of the simulator's skin masks (NNNNNN.png: 1 face, 2/3 hands, 4 neck, 5 body): "
       "score the skin model per pixel inside the person")("frames", po::value(&max_frames),
                                                           "stop after this many frames (0 = all)")(
-      "seed", po::value(&seed)->default_value(1), "seed of the particle filters")(
+      "config", po::value(&config_path),
+      "YAML whose `tracker:` section sets the tracker's options, as pointing-robot --config "
+      "(pointing-robot --print-config lists them)")(
+      "seed", po::value<std::uint64_t>(),
+      "seed of the particle filters (overrides the config's tracker.seed; default 1)")(
       "cascade", po::value(&cascade), "Haar cascade file (default: Debian's opencv-data)")(
       "verbose,v", po::bool_switch(&verbose), "debug logging on stderr");
   po::variables_map vm;
@@ -87,6 +92,10 @@ int Run(int argc, char** argv) {
   // tracks.csv is written after the last frame: a folder that cannot take it fails now.
   pointing::CreateOutputFolder(out_dir, "output");
   pointing::CheckWritable(std::filesystem::path(out_dir) / "tracks.csv");
+  // A bad config fails before the source is opened.
+  pointing::track::BodyTrackerOptions options;
+  if (!config_path.empty()) options = pointing::track::LoadBodyTrackerOptions(config_path);
+  if (vm.count("seed")) options.seed = vm["seed"].as<std::uint64_t>();
 
   pointing::capture::SourceOptions source_options;
   source_options.realtime = false;  // offline dump: as fast as possible (?realtime=1 overrides)
@@ -110,8 +119,6 @@ int Run(int argc, char** argv) {
   camera.baseline_m = rectification.baseline_m;
   camera.width = calibration->image_width;
   camera.height = calibration->image_height;
-  pointing::track::BodyTrackerOptions options;
-  options.seed = seed;
   if (!cascade.empty()) options.face.cascade_path = cascade;
   pointing::track::BodyTracker tracker(camera, options);
   spdlog::info("{}: f={:.1f}px baseline={:.3f}m {}x{}", source->Describe(), camera.focal_px,
