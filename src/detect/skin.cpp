@@ -9,6 +9,19 @@
 
 namespace pointing::detect {
 
+bool SkinModelOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (!(face_luma_share >= 0.0 && face_luma_share <= 1.0))
+    return fail("face_luma_share must be in [0, 1]");
+  if (!(dark_face_fraction >= 0.0 && dark_face_fraction <= 1.0))
+    return fail("dark_face_fraction must be in [0, 1]");
+  if (dark_face_min_luma < 0) return fail("dark_face_min_luma must be >= 0");
+  return true;
+}
+
 double Bhattacharyya(const ChromaHistogram& a, const ChromaHistogram& b) {
   double sum = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) sum += std::sqrt(static_cast<double>(a[i]) * b[i]);
@@ -72,7 +85,7 @@ void SkinModel::BuildTable() {
 }
 
 double SkinModel::Distance2(int b, int g, int r) const {
-  const int y = (77 * r + 150 * g + 29 * b) >> 8;
+  const int y = Luma(b, g, r);
   int cb = 0;
   const int cr = Chroma(b, r, y, &cb);
   const Eigen::Vector2d d(cr - mean_.x(), cb - mean_.y());
@@ -103,16 +116,15 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
       cv::Rect(face.x + (face.width - iw) / 2, face.y + (face.height - ih) / 2, iw, ih) &
       cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (inner.area() < options.min_pixels) return false;
-  POINTING_CHECK(options.face_luma_share >= 0.0 && options.face_luma_share <= 1.0,
-                 "SkinModelOptions::face_luma_share must be in [0, 1]");
+  std::string why;
+  POINTING_CHECK(options.IsValid(&why), "SkinModelOptions: " + why);
   // The dark floor: min_luma, or a share of a dark face's median luma.
   int min_luma = options.min_luma;
   if (options.face_luma_share > 0.0) {
     std::array<int, 256> lumas{};
     for (int r = inner.y; r < inner.br().y; ++r) {
       const auto* p = bgr.ptr<cv::Vec3b>(r);
-      for (int c = inner.x; c < inner.br().x; ++c)
-        ++lumas[(77 * p[c][2] + 150 * p[c][1] + 29 * p[c][0]) >> 8];
+      for (int c = inner.x; c < inner.br().x; ++c) ++lumas[Luma(p[c][0], p[c][1], p[c][2])];
     }
     int below = 0;
     for (int y = 0; y < std::clamp(options.min_luma, 0, 256); ++y) below += lumas[y];
@@ -129,7 +141,7 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
       const auto* p = bgr.ptr<cv::Vec3b>(r);
       for (int c = inner.x; c < inner.br().x; ++c) {
         const int b = p[c][0], g = p[c][1], red = p[c][2];
-        const int y = (77 * red + 150 * g + 29 * b) >> 8;
+        const int y = Luma(b, g, red);
         if (y < min_luma || y > options.max_luma) continue;
         int cb = 0;
         const int cr = Chroma(b, red, y, &cb);
@@ -224,7 +236,7 @@ ChromaHistogram SkinModel::Histogram(const cv::Mat& bgr, const cv::Rect& roi) co
     const auto* p = bgr.ptr<cv::Vec3b>(row);
     for (int c = r.x; c < r.br().x; ++c) {
       const int b = p[c][0], g = p[c][1], red = p[c][2];
-      const int y = (77 * red + 150 * g + 29 * b) >> 8;
+      const int y = Luma(b, g, red);
       int bin = 49;
       if (y >= min_luma_ && y <= options_.max_luma) {
         int cb = 0;

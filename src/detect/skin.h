@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -41,6 +42,10 @@ struct SkinModelOptions {
   int dark_face_min_luma = 15;
   /// Fewer usable face pixels than this -> no model.
   int min_pixels = 40;
+
+  /// The dark-face floor's options are in range (face_luma_share and dark_face_fraction in
+  /// [0, 1], dark_face_min_luma >= 0); `why` names the first that is not.
+  bool IsValid(std::string* why = nullptr) const;
 };
 
 /// Colour distribution of a window: 7 x 7 chroma bins of one model standard deviation around the
@@ -72,7 +77,7 @@ class SkinModel {
   double Distance2(int b, int g, int r) const;
   /// Skin score 0..255 of a BGR colour (255 exp(-d^2/2), 0 beyond max_distance or bad luma).
   std::uint8_t Score(int b, int g, int r) const {
-    const int y = (77 * r + 150 * g + 29 * b) >> 8;
+    const int y = Luma(b, g, r);
     if (y < min_luma_ || y > options_.max_luma) return 0;
     return lut_[Index(b, r, y)];
   }
@@ -95,6 +100,7 @@ class SkinModel {
   const std::vector<float>& face_histogram() const { return face_histogram_; }
 
  private:
+  static int Luma(int b, int g, int r) { return (77 * r + 150 * g + 29 * b) >> 8; }  // BT.601
   static int Chroma(int b, int r, int y, int* cb) {
     const int cr = std::clamp(((r - y) * 183 >> 8) + 128, 0, 255);  // 0.713 (R - Y) + 128
     *cb = std::clamp(((b - y) * 144 >> 8) + 128, 0, 255);           // 0.564 (B - Y) + 128

@@ -184,12 +184,8 @@ BodyTracker::BodyTracker(const detect::StereoCamera& camera, const BodyTrackerOp
                  "redetection.confirm_frames must be >= 0");
   POINTING_CHECK(options.redetection.max_tracked_reach_m >= 0.0,
                  "redetection.max_tracked_reach_m must be >= 0");
-  POINTING_CHECK(options.skin.face_luma_share >= 0.0 && options.skin.face_luma_share <= 1.0,
-                 "skin.face_luma_share must be in [0, 1]");
-  POINTING_CHECK(options.skin.dark_face_min_luma >= 0, "skin.dark_face_min_luma must be >= 0");
-  POINTING_CHECK(options.skin.dark_face_fraction >= 0.0 && options.skin.dark_face_fraction <= 1.0,
-                 "skin.dark_face_fraction must be in [0, 1]");
   std::string why;
+  POINTING_CHECK(options.skin.IsValid(&why), "SkinModelOptions: " + why);
   POINTING_CHECK(options.elbows.IsValid(&why), "ElbowOptions: " + why);
   POINTING_CHECK(options.torso.IsValid(&why), "TorsoOptions: " + why);
   impl_ = std::make_unique<Impl>(camera, options);
