@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # training/track_dataset.sh on the shipped sample: the rows it writes are pointing-track's own,
 # the labels, truth and scene come along, a prefix renames the subject (folder and meta.yml),
-# and a folder without scene.yml is refused with exit code 2.
+# --config reaches pointing-track, and a folder without scene.yml, a bad config or a missing one
+# is refused with exit code 2.
 #   track_dataset_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1 src=$2
@@ -28,7 +29,30 @@ grep -q "x01/take01: 262 rows" "$work/log" || fail "no per-take line: $(cat "$wo
 bash "$script" "$build" "$sample" "$work/plain" 2> /dev/null
 cmp -s "$work/plain/s01/take01/meta.yml" "$sample/s01/take01/meta.yml" || fail "meta.yml changed without a prefix"
 
+# --config reaches pointing-track: the config's seed gives pointing-track's rows at that seed,
+# which differ from the default seed's.
+printf 'tracker:\n  seed: 7\n' > "$work/seed7.yml"
+bash "$script" --config "$work/seed7.yml" "$build" "$sample" "$work/cfg" 2> /dev/null ||
+  fail "script failed with --config"
+mkdir "$work/direct7"
+"$build/bin/pointing-track" --source "recording:$sample/s01/take01" --out "$work/direct7" --seed 7 2> /dev/null
+cmp -s "$work/cfg/s01/take01/tracks.csv" "$work/direct7/tracks.csv" || fail "--config rows differ from pointing-track --seed 7"
+cmp -s "$work/cfg/s01/take01/tracks.csv" "$work/direct/tracks.csv" && fail "--config had no effect on the rows"
+
 # Bad input: one line, exit code 2.
+printf 'tracker:\n  skin:\n    min_lumaa: 20\n' > "$work/bad.yml"
+set +e
+bash "$script" --config "$work/bad.yml" "$build" "$sample" "$work/badcfg" 2> "$work/err"
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "exit code $rc for a bad config, expected 2"
+grep -q "tracker.skin.min_lumaa" "$work/err" || fail "bad config message: $(cat "$work/err")"
+set +e
+bash "$script" --config "$work/missing.yml" "$build" "$sample" "$work/nocfg" 2> "$work/err"
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "exit code $rc for a missing config, expected 2"
+grep -q "missing.yml" "$work/err" || fail "missing config message: $(cat "$work/err")"
 mkdir "$work/empty"
 set +e
 bash "$script" "$build" "$work/empty" "$work/none" 2> "$work/err"
