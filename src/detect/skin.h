@@ -37,8 +37,9 @@ struct SkinModelOptions {
   /// A dark face, more than `dark_face_fraction` of its inner box below min_luma (a dark-skinned
   /// face in dim light), lowers the floor to `face_luma_share` x the box's median luma, but not
   /// below `dark_face_min_luma` (there the chroma is quantisation noise). 0: min_luma always.
+  /// Half the box: a lighter face with a shaded part keeps min_luma (docs/tracking.md).
   double face_luma_share = 0.5;
-  double dark_face_fraction = 0.25;
+  double dark_face_fraction = 0.5;
   int dark_face_min_luma = 15;
   /// Fewer usable face pixels than this -> no model.
   int min_pixels = 40;

@@ -145,6 +145,25 @@ TEST(SkinModel, ADarkFaceLowersTheLumaFloor) {
   EXPECT_EQ(light->Score(0, 17, 77), 0);
 }
 
+TEST(SkinModel, AShadedPartOfAFaceKeepsTheFixedFloor) {
+  // A medium-dark face, BGR (30, 45, 62) (luma 48), whose lower 40 % of the inner box is in
+  // shadow, BGR (15, 22, 30) (luma 23): under half the box is below min_luma, so the default
+  // keeps 35, and only a gate below 0.4 lowers the floor, to half the box's median luma.
+  cv::Rect face;
+  cv::Mat image = FaceImage(&face, cv::Scalar(30, 45, 62));
+  const cv::Rect inner(70, 64, 60, 72);  // inner_fraction 0.6 of (50, 40, 100, 120)
+  const cv::Rect shade(inner.x, inner.br().y - 29, inner.width, 29);  // 29 of 72 rows
+  image(shade).setTo(cv::Scalar(15, 22, 30));
+  const auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(model.has_value());
+  EXPECT_EQ(model->min_luma(), 35);
+  SkinModelOptions quarter;
+  quarter.dark_face_fraction = 0.25;
+  const auto lowered = SkinModel::FromFace(image, face, quarter);
+  ASSERT_TRUE(lowered.has_value());
+  EXPECT_NEAR(lowered->min_luma(), 0.5 * 48, 2.0);
+}
+
 TEST(SkinModel, ClassifyMatchesPerPixelScore) {
   cv::Rect face;
   const cv::Mat image = FaceImage(&face);

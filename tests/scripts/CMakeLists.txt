@@ -9,10 +9,10 @@ add_test(NAME PhaseEvents.EachEventHoldsUntilTheNext
                  ${PROJECT_SOURCE_DIR}/src/pipeline/tools/phase_events.py)
 set_tests_properties(PhaseEvents.EachEventHoldsUntilTheNext PROPERTIES TIMEOUT 60)
 # training/track_dataset.sh (bash) on the shipped sample, against pointing-track itself.
-add_test(NAME TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
+add_test(NAME TrackDataset.WritesTheTrackersRowsWithTheConfigAndRefusesBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_dataset_test.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(TrackDataset.WritesTheTrackersRowsAndRefusesAFolderWithoutAScene
+set_tests_properties(TrackDataset.WritesTheTrackersRowsWithTheConfigAndRefusesBadInput
                      PROPERTIES TIMEOUT 120)
 # src/pipeline/tools/evaluate-rendered.sh (bash + rendered_table.py) on the shipped sample: 3 runs
 # of pointing-robot and 21 of pointing-recognize, whose code the sanitizer job covers in their own
