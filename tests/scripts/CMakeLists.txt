@@ -1,4 +1,6 @@
-# The Python tools of scripts/, run by ctest with Debian's python3 (scripts/setup.sh).
+# The Python tools of scripts/ and training/, run by ctest with Debian's python3 and its numpy
+# (scripts/setup.sh): /usr/bin/python3 first, as training/eval/report.h does.
+find_program(POINTING_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(POINTING_PYTHON3 python3 REQUIRED)
 add_test(NAME PhaseErrors.BucketsOfAHandMadeTrace
          COMMAND ${POINTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/phase_errors_test.py
@@ -22,3 +24,8 @@ add_test(NAME EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(EvaluateRendered.ScoresTheSampleAndAveragesTrackerSeeds PROPERTIES TIMEOUT 180
                                                                                   LABELS slow)
+# training/guidance_scale.py: its AUC and floor point, and the scale study on two corpora.
+add_test(NAME GuidanceScale.KnownAnswersAndScalesApartOnTrueJoints
+         COMMAND ${POINTING_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/guidance_scale_test.py
+                 ${PROJECT_SOURCE_DIR}/training/guidance_scale.py $<TARGET_FILE:pointing-sim>)
+set_tests_properties(GuidanceScale.KnownAnswersAndScalesApartOnTrueJoints PROPERTIES TIMEOUT 120)
