@@ -693,17 +693,6 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       }
     }
     if (!chosen_face) return;
-    // A new skin model from this face (refitted in place after the first: no allocation).
-    const bool fitted =
-        m.skin ? m.skin->Refit(input.left, chosen_face->box)
-               : (m.skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin))
-                     .has_value();
-    if (!fitted) return;
-    if (chosen_face->source == detect::FaceSource::kViolaJones) {
-      ++summary_.face_viola_jones;
-    } else {
-      ++summary_.face_fallback;
-    }
     // Face in 3D: centre of the box, median depth of its central half.
     const cv::Rect& fb = chosen_face->box;
     const cv::Rect inner(fb.x + fb.width / 4, fb.y + fb.height / 4, fb.width / 2, fb.height / 2);
@@ -724,9 +713,28 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
     const Eigen::Vector3d p_face =
         camera_.Backproject(fb.x + 0.5 * fb.width, fb.y + 0.5 * fb.height, face_z);
-    spdlog::debug(
-        "frame {}: face ({:.2f} {:.2f} {:.2f}) {}", input.frame, p_face.x(), p_face.y(), p_face.z(),
-        chosen_face->source == detect::FaceSource::kViolaJones ? "cascade" : "upper-most");
+    const bool guessed = chosen_face->source != detect::FaceSource::kViolaJones;
+    if (guessed && ro.fallback_face_front_m > 0.0 &&
+        p_face.z() < chosen->depth_m - ro.fallback_face_front_m) {
+      spdlog::debug(
+          "frame {}: face ({:.2f} {:.2f} {:.2f}) upper-most: dropped, {:.2f} m in front "
+          "of the person",
+          input.frame, p_face.x(), p_face.y(), p_face.z(), chosen->depth_m - p_face.z());
+      return;
+    }
+    // A new skin model from this face (refitted in place after the first: no allocation).
+    const bool fitted =
+        m.skin ? m.skin->Refit(input.left, chosen_face->box)
+               : (m.skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin))
+                     .has_value();
+    if (!fitted) return;
+    if (guessed) {
+      ++summary_.face_fallback;
+    } else {
+      ++summary_.face_viola_jones;
+    }
+    spdlog::debug("frame {}: face ({:.2f} {:.2f} {:.2f}) {}", input.frame, p_face.x(), p_face.y(),
+                  p_face.z(), guessed ? "upper-most" : "cascade");
     if (!m.parts[kHead].tracked) {
       init_part(kHead, p_face, measured);
       m.face_velocity_mps.setZero();

@@ -191,6 +191,11 @@ struct HandRedetectionOptions {
   /// box must have at least this share of generically skin-coloured pixels (detect::
   /// GenericSkinShare), else the candidate has no face.
   double fallback_min_skin_share = 0.25;
+  /// A guessed face (the N = 0 rule) more than this nearer the camera than the person's depth
+  /// (PersonRegion::depth_m) is a hand raised in front of the face, the upper-most skin of the
+  /// person while the face is hidden (0.4-0.6 m nearer on the rendered takes); a face lies about
+  /// 0.1 m in front of the trunk. Metres; <= 0 = off. A cascade face is not checked.
+  double fallback_face_front_m = 0.25;
   /// Which side of the body a blob is on, for a hand without memory: along the person's
   /// left-right axis. It is the paper's rule (image right of the face = the person's left, for a
   /// person facing the camera) unless the face moves across the view faster than

@@ -310,6 +310,60 @@ TEST_F(BodyTrackerTest, AHandFoundAgainAfterTheFaceWasLostIsNotAStillHand) {
   EXPECT_EQ(wrong, 0);
 }
 
+// Hands raised in front of the face hide it from the cascade: Algorithm 1's guess (the
+// upper-most part of the person) then lies on the hands, nearer the camera than the person.
+// With RedetectionOptions::fallback_face_front_m that guess is dropped and the head is never
+// reported on the hands; with 0 the test's scene does put it there (the guard of the test).
+TEST_F(BodyTrackerTest, AGuessedFaceOnHandsRaisedInFrontOfTheFaceIsDropped) {
+  const detect::StereoCamera camera = Camera640();
+  for (const double front_m : {0.25, 0.0}) {
+    BodyTrackerOptions options;
+    options.redetection.fallback_face_front_m = front_m;
+    BodyTracker tracker(camera, options);
+    int on_hand = 0, covered_frames = 0;
+    for (int i = 0; i < 30; ++i) {
+      Pose pose = Resting();
+      const bool covered = i >= 10 && i < 25;
+      if (covered) {  // both hands raised in front of the face, 0.4 m nearer the camera
+        pose.left_hand = Eigen::Vector3d(0.05, -0.40, 2.1);
+        pose.right_hand = Eigen::Vector3d(-0.05, -0.40, 2.1);
+      }
+      auto frame = MakeFrame(camera, photo_, pose, i + 1);
+      if (covered) {  // the rest of the face flat grey in both views: the cascade finds nothing
+        const Eigen::Vector2d uv = camera.Project(frame.truth.head);
+        const cv::Rect face_l(static_cast<int>(uv.x()) - 60, static_cast<int>(uv.y()) - 70, 120,
+                              140);
+        const int face_d = static_cast<int>(std::lround(camera.DisparityPx(frame.truth.head.z())));
+        const int hand_d =
+            static_cast<int>(std::lround(camera.DisparityPx(frame.truth.left_hand->z())));
+        cv::Mat hand_r = cv::Mat::zeros(frame.skin.size(), CV_8UC1);  // the hand in the right view
+        frame.skin(cv::Rect(hand_d, 0, 640 - hand_d, 480))
+            .copyTo(hand_r(cv::Rect(0, 0, 640 - hand_d, 480)));
+        const cv::Rect face_r = face_l - cv::Point(face_d, 0);
+        frame.left(face_l).setTo(cv::Scalar(90, 90, 90), frame.skin(face_l) == 0);
+        frame.right(face_r).setTo(cv::Scalar(90, 90, 90), hand_r(face_r) == 0);
+      }
+      const BodyState state = tracker.Process(Input(frame, i));
+      if (covered) {
+        ++covered_frames;
+        on_hand +=
+            state.head.observed() && (state.head.p_camera - *frame.truth.left_hand).norm() < 0.15;
+      }
+      if (std::getenv("POINTING_TEST_VERBOSE")) {
+        std::printf("front %.2f frame %d head %s %.3f (%.2f %.2f %.2f)\n", front_m, i,
+                    ToString(state.head.status).data(), Error(state.head, frame.truth.head),
+                    state.head.p_camera.x(), state.head.p_camera.y(), state.head.p_camera.z());
+      }
+    }
+    ASSERT_EQ(covered_frames, 15);
+    if (front_m > 0.0) {
+      EXPECT_EQ(on_hand, 0);
+    } else {
+      EXPECT_GE(on_hand, 3) << "the scene no longer puts the guessed face on the hands";
+    }
+  }
+}
+
 TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
   BodyTracker tracker(Camera640());
   int returned_at = -1, recovered_at = -1;
