@@ -193,8 +193,8 @@ struct HandRedetectionOptions {
   double fallback_min_skin_share = 0.25;
   /// A guessed face (the N = 0 rule) more than this nearer the camera than the person's depth
   /// (PersonRegion::depth_m) is a hand raised in front of the face, the upper-most skin of the
-  /// person while the face is hidden (0.4-0.6 m nearer on the rendered takes); a face lies about
-  /// 0.1 m in front of the trunk. Metres; <= 0 = off. A cascade face is not checked.
+  /// person while the face is hidden (0.46 m nearer than the head on a rendered take); a face
+  /// lies about 0.1 m in front of the trunk. Metres; <= 0 = off. A cascade face is not checked.
   double fallback_face_front_m = 0.25;
   /// Which side of the body a blob is on, for a hand without memory: along the person's
   /// left-right axis. It is the paper's rule (image right of the face = the person's left, for a
