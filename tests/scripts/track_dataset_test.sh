@@ -40,24 +40,20 @@ cmp -s "$work/cfg/s01/take01/tracks.csv" "$work/direct7/tracks.csv" || fail "--c
 cmp -s "$work/cfg/s01/take01/tracks.csv" "$work/direct/tracks.csv" && fail "--config had no effect on the rows"
 
 # Bad input: one line, exit code 2.
+# refused WHAT PATTERN ARGS...: the script run with ARGS exits 2 and its stderr matches PATTERN.
+refused() {
+  local what=$1 pattern=$2 rc
+  shift 2
+  set +e
+  bash "$script" "$@" 2> "$work/err"
+  rc=$?
+  set -e
+  [ $rc -eq 2 ] || fail "exit code $rc for $what, expected 2"
+  grep -q "$pattern" "$work/err" || fail "$what message: $(cat "$work/err")"
+}
 printf 'tracker:\n  skin:\n    min_lumaa: 20\n' > "$work/bad.yml"
-set +e
-bash "$script" --config "$work/bad.yml" "$build" "$sample" "$work/badcfg" 2> "$work/err"
-rc=$?
-set -e
-[ $rc -eq 2 ] || fail "exit code $rc for a bad config, expected 2"
-grep -q "tracker.skin.min_lumaa" "$work/err" || fail "bad config message: $(cat "$work/err")"
-set +e
-bash "$script" --config "$work/missing.yml" "$build" "$sample" "$work/nocfg" 2> "$work/err"
-rc=$?
-set -e
-[ $rc -eq 2 ] || fail "exit code $rc for a missing config, expected 2"
-grep -q "missing.yml" "$work/err" || fail "missing config message: $(cat "$work/err")"
+refused "a bad config" "tracker.skin.min_lumaa" --config "$work/bad.yml" "$build" "$sample" "$work/badcfg"
+refused "a missing config" "missing.yml" --config "$work/missing.yml" "$build" "$sample" "$work/nocfg"
 mkdir "$work/empty"
-set +e
-bash "$script" "$build" "$work/empty" "$work/none" 2> "$work/err"
-rc=$?
-set -e
-[ $rc -eq 2 ] || fail "exit code $rc for a folder without scene.yml, expected 2"
-grep -q "scene.yml missing" "$work/err" || fail "message: $(cat "$work/err")"
+refused "a folder without scene.yml" "scene.yml missing" "$build" "$work/empty" "$work/none"
 echo "ok"
