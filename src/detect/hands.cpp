@@ -15,6 +15,13 @@ HandDetector::HandDetector(const HandDetectorOptions& options) : options_(option
   POINTING_CHECK(
       options.front_of_person_m <= 0.0 || options.max_front_blob_area_m2 > options.min_blob_area_m2,
       "HandDetectorOptions::max_front_blob_area_m2 must exceed min_blob_area_m2");
+  POINTING_CHECK(options.hand_radius_m > 0.0, "HandDetectorOptions::hand_radius_m must be > 0");
+  POINTING_CHECK(options.split_min_measured_share >= 0.0 && options.split_min_measured_share <= 1.0,
+                 "HandDetectorOptions::split_min_measured_share must be in [0, 1]");
+  POINTING_CHECK(options.split_max_reach_m > 0.0,
+                 "HandDetectorOptions::split_max_reach_m must be > 0");
+  POINTING_CHECK(options.split_max_depth_mad_m >= 0.0,
+                 "HandDetectorOptions::split_max_depth_mad_m must be >= 0");
 }
 
 cv::Rect HandDetector::SearchRegion(const PersonRegion& person, const StereoCamera& camera) const {
@@ -85,6 +92,10 @@ void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
   const float front_z = static_cast<float>(depth_hint_m - options_.front_of_person_m);
   for (int i = 1; i < n; ++i) {
     const int area = outside_stats_.at<int>(i, cv::CC_STAT_AREA);
+    if (area > max_area && options_.split_background_by_depth) {
+      AllowFrontOf(i, camera, depth_hint_m, depth);
+      continue;
+    }
     if (area < min_area || area > max_area) continue;
     if (options_.remove_floor &&
         HeightAboveFloor(camera, outside_centroids_.at<double>(i, 0) + mask_rect_.x,
@@ -105,6 +116,86 @@ void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
       auto* ap = allowed_.ptr<std::uint8_t>(r);
       for (int c = box.x; c < box.br().x; ++c) {
         if (lp[c] == i) ap[c] = 255;
+      }
+    }
+  }
+}
+
+void HandDetector::AllowFrontOf(int component, const StereoCamera& camera, double depth_hint_m,
+                                DepthProvider* depth) {
+  // A hand raised against a skin-coloured wall is one skin component with the wall: its pixels
+  // measured front_of_person_m or more in front of the person, closed by the hand's radius (a
+  // hand's inside has little texture, so little depth) within the component, are its
+  // candidates. Closing fills the hand without taking in the wall around it.
+  const cv::Rect box(outside_stats_.at<int>(component, cv::CC_STAT_LEFT),
+                     outside_stats_.at<int>(component, cv::CC_STAT_TOP),
+                     outside_stats_.at<int>(component, cv::CC_STAT_WIDTH),
+                     outside_stats_.at<int>(component, cv::CC_STAT_HEIGHT));
+  cv::Mat z;
+  const cv::Rect zr = depth->Roi(box + mask_rect_.tl(), depth_hint_m - options_.max_depth_offset_m,
+                                 depth_hint_m + options_.background_search_m, &z);
+  if (zr != box + mask_rect_.tl()) return;
+  const float front_z = static_cast<float>(depth_hint_m - options_.front_of_person_m);
+  // The component's pixels measured in front of the person.
+  const auto in_front = [&](int r, int c) {
+    return outside_labels_.at<int>(box.y + r, box.x + c) == component &&
+           z.at<float>(r, c) < front_z;
+  };
+  front_.create(box.size(), CV_8UC1);
+  front_.setTo(0);
+  int measured = 0;
+  for (int r = 0; r < box.height; ++r) {
+    auto* fp = front_.ptr<std::uint8_t>(r);
+    for (int c = 0; c < box.width; ++c) {
+      if (in_front(r, c)) fp[c] = 255, ++measured;
+    }
+  }
+  if (measured == 0) return;
+  const int k = 2 * std::max(1, static_cast<int>(camera.Pixels(options_.hand_radius_m,
+                                                               std::max(0.3, depth_hint_m)))) +
+                1;
+  if (close_kernel_.cols != k)
+    close_kernel_ = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k));
+  cv::morphologyEx(front_, front_, cv::MORPH_CLOSE, close_kernel_);
+  for (int r = 0; r < box.height; ++r) {
+    const int* lp = outside_labels_.ptr<int>(box.y + r) + box.x;
+    auto* fp = front_.ptr<std::uint8_t>(r);
+    for (int c = 0; c < box.width; ++c) {
+      if (lp[c] != component) fp[c] = 0;
+    }
+  }
+  const int n = cv::connectedComponentsWithStats(front_, front_labels_, front_stats_,
+                                                 front_centroids_, 8, CV_32S);
+  const double min_area = AreaPx(options_.min_blob_area_m2, camera, depth_hint_m);
+  const double max_area = AreaPx(options_.max_front_blob_area_m2, camera, depth_hint_m);
+  for (int j = 1; j < n; ++j) {
+    const int area = front_stats_.at<int>(j, cv::CC_STAT_AREA);
+    if (area < min_area || area > max_area) continue;
+    const cv::Rect part(
+        front_stats_.at<int>(j, cv::CC_STAT_LEFT), front_stats_.at<int>(j, cv::CC_STAT_TOP),
+        front_stats_.at<int>(j, cv::CC_STAT_WIDTH), front_stats_.at<int>(j, cv::CC_STAT_HEIGHT));
+    // StereoBM on a textured skin-coloured wall gives scattered false near depths: a hand is
+    // mostly measured, at one depth, within an arm's reach in front of the person.
+    values_.clear();
+    for (int r = part.y; r < part.br().y; ++r) {
+      const int* lp = front_labels_.ptr<int>(r);
+      for (int c = part.x; c < part.br().x; ++c) {
+        if (lp[c] == j && in_front(r, c)) values_.push_back(z.at<float>(r, c));
+      }
+    }
+    if (values_.empty() || values_.size() < options_.split_min_measured_share * area) continue;
+    const auto mid = values_.begin() + values_.size() / 2;
+    std::nth_element(values_.begin(), mid, values_.end());
+    const float median = *mid;
+    if (median < depth_hint_m - options_.split_max_reach_m) continue;
+    for (float& v : values_) v = std::abs(v - median);
+    std::nth_element(values_.begin(), mid, values_.end());
+    if (*mid > options_.split_max_depth_mad_m) continue;
+    for (int r = part.y; r < part.br().y; ++r) {
+      const int* lp = front_labels_.ptr<int>(r);
+      auto* ap = allowed_.ptr<std::uint8_t>(box.y + r) + box.x;
+      for (int c = part.x; c < part.br().x; ++c) {
+        if (lp[c] == j) ap[c] = 255;
       }
     }
   }

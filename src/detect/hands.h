@@ -32,6 +32,21 @@ struct HandDetectorOptions {
   /// ... when such a component is hand-sized: at most this frontal area, m^2 (a hand ~0.008, a
   /// hand with its forearm ~0.02; a larger one is skin-coloured background, and is not measured).
   double max_front_blob_area_m2 = 0.03;
+  /// A larger such component (a hand raised against a skin-coloured wall is one component with
+  /// the wall) is split by depth: its pixels measured front_of_person_m in front of the person,
+  /// closed with a disc of hand_radius_m within the component, give the hand-sized candidates.
+  bool split_background_by_depth = true;
+  /// A hand's half-width, metres (the closing above: a hand's inside has little texture).
+  double hand_radius_m = 0.04;
+  /// StereoBM on a textured skin-coloured wall gives scattered false near depths, so such a
+  /// candidate must have at least this share of its pixels measured in front, their median depth
+  /// at most split_max_reach_m (an arm's reach, 0.386 H to the hand's centre) in front of the
+  /// person, and their median absolute deviation at most split_max_depth_mad_m. On the masks of
+  /// the 12 seed-1 rendered takes these keep 92 of 105 candidates on a hand and 488 of 7,229 others
+  /// (docs/tracking.md). Share, metres, metres.
+  double split_min_measured_share = 0.5;
+  double split_max_reach_m = 0.7;
+  double split_max_depth_mad_m = 0.1;
   /// Side of the square opening kernel, pixels at 640x480 (scaled with the image width).
   int opening_px = 3;
   /// Blobs smaller than this frontal area are dropped, m^2 (a hand is ~0.008 m^2 seen from the
@@ -117,6 +132,10 @@ class HandDetector {
   /// Marks in allowed_ the hand-sized skin components outside it that lie front_of_person_m or
   /// more in front of the person (HandDetectorOptions::front_of_person_m).
   void AllowInFront(const StereoCamera& camera, double depth_hint_m, DepthProvider* depth);
+  /// AllowInFront for one too-large component of outside_labels_: its part in front of the
+  /// person (HandDetectorOptions::split_background_by_depth).
+  void AllowFrontOf(int component, const StereoCamera& camera, double depth_hint_m,
+                    DepthProvider* depth);
   /// Side of the opening kernel at this camera's width (opening_px at 640x480), pixels.
   int OpeningPx(const StereoCamera& camera) const;
   /// Opens a binary mask in place with a k x k square (k <= 1: unchanged).
@@ -133,7 +152,8 @@ class HandDetector {
                                    DepthProvider* depth, Keep keep);
 
   cv::Mat scores_, mask_, labels_, stats_, centroids_, allowed_;
-  cv::Mat outside_, outside_labels_, outside_stats_, outside_centroids_;  ///< AllowInFront's
+  cv::Mat outside_, outside_labels_, outside_stats_, outside_centroids_;         ///< AllowInFront's
+  cv::Mat front_, front_labels_, front_stats_, front_centroids_, close_kernel_;  ///< AllowFrontOf's
   cv::Mat open_kernel_, dilate_kernel_;  ///< structuring elements, rebuilt when their size changes
   cv::Rect mask_rect_;
   std::vector<HandBlob> blobs_;           ///< capacity kMaxBlobs

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 
 namespace pointing::detect {
@@ -107,6 +108,53 @@ TEST(HandDetector, SkinOutsideThePersonMaskCountsOnlyInFrontOfThePerson) {
   off.front_of_person_m = 0.0;
   HandDetector mask_only(off);
   EXPECT_EQ(mask_only.Detect(s.image, *model, s.person, s.face, Camera640(), &depth).blobs, 0);
+}
+
+// A hand raised against a skin-coloured wall: skin colour joins the two in one component far
+// larger than a hand, so without the depth split the hand is not searched; scattered false
+// matches on the wall are not taken for a hand.
+TEST(HandDetector, AHandAgainstASkinColouredWallIsSplitFromItByDepth) {
+  Scene s = MakeScene({250, 300}, {390, 280});
+  s.person.mask.setTo(0);
+  s.person.mask(cv::Rect(40, 0, s.person.box.width - 80, s.person.box.height)).setTo(255);
+  // The wall: skin-coloured, 4 m away, touching the hand at (250, 300) (radius 14 px).
+  cv::rectangle(s.image, cv::Rect(130, 200, 115, 200), kSkin, cv::FILLED);
+  cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(2500));
+  depth_mm(cv::Rect(130, 200, 115, 200)).setTo(4000);
+  cv::circle(depth_mm, {250, 300}, 14, cv::Scalar(2000), cv::FILLED);  // 0.5 m in front
+  // False stereo matches on the wall: a patch without depth but for every 9th pixel, as near
+  // as the hand.
+  depth_mm(cv::Rect(150, 330, 40, 40)).setTo(0);
+  for (int y = 330; y < 370; y += 3)
+    for (int x = 150; x < 190; x += 3) depth_mm.at<std::uint16_t>(y, x) = 2000;
+  const auto model = SkinModel::FromFace(s.image, s.face);
+  ASSERT_TRUE(model.has_value());
+  DepthProvider depth(Camera640());
+  depth.SetDepthImage(depth_mm);
+
+  HandDetector detector;
+  const HandDetection hands =
+      detector.Detect(s.image, *model, s.person, s.face, Camera640(), &depth);
+  EXPECT_EQ(hands.blobs, 1);  // the scattered matches are not a hand
+  ASSERT_TRUE(hands.right.has_value());
+  EXPECT_NEAR(hands.right->centre_px.x, 250, 2.0);
+  EXPECT_NEAR(hands.right->centre_px.y, 300, 2.0);
+  EXPECT_NEAR(hands.right->p_camera.z(), 2.0, 1e-3);
+  EXPECT_NEAR(hands.right->area_px, std::numbers::pi * 14 * 14, 0.15 * std::numbers::pi * 14 * 14);
+
+  HandDetectorOptions off;
+  off.split_background_by_depth = false;
+  HandDetector unsplit(off);
+  const HandDetection none = unsplit.Detect(s.image, *model, s.person, s.face, Camera640(), &depth);
+  EXPECT_FALSE(none.right.has_value());
+
+  HandDetectorOptions bad_share;
+  bad_share.split_min_measured_share = 1.5;
+  EXPECT_THROW(HandDetector{bad_share}, std::invalid_argument);
+  HandDetectorOptions any_share;
+  any_share.split_min_measured_share = 0.0;
+  HandDetector credulous(any_share);
+  EXPECT_EQ(credulous.Detect(s.image, *model, s.person, s.face, Camera640(), &depth).blobs, 2);
 }
 
 }  // namespace
