@@ -970,8 +970,18 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     };
     const Part& left = m.parts[kLeft];
     const Part& right = m.parts[kRight];
-    const int l = RestSide(left, face, person_left, ro);
-    const int r = RestSide(right, face, person_left, ro);
+    // A raised hand raised_side_m or more to one side of the face is that side's: the other
+    // hand, reaching across the body, does not get that far.
+    const auto side_of = [&](const Part& p) {
+      const int rest = RestSide(p, face, person_left, ro);
+      if (rest != 0 || !(ro.raised_side_m > 0.0) || !p.tracked || p.failing > 0 ||
+          !InFrontOfFace(face, p.estimate, ro))
+        return rest;
+      const double along = person_left.dot(p.estimate - face);
+      return along >= ro.raised_side_m ? 1 : (along <= -ro.raised_side_m ? -1 : 0);
+    };
+    const int l = side_of(left);
+    const int r = side_of(right);
     const bool by_sides =
         (l != 0 && r != 0 && l != r) || (l != 0 && forgotten(right)) || (r != 0 && forgotten(left));
     // The still hand kept its track, so it is told apart only on its own side, never swapped

@@ -170,6 +170,11 @@ struct HandRedetectionOptions {
   /// A hand this much nearer the camera than the face is raised or crossed, not resting, metres
   /// (resting hands -0.12-0.09 m on rendered 320x240 takes, p5-p95; crossed arms ~0.2 m).
   double front_of_face_m = 0.15;
+  /// Ambiguous hands are also told apart by a raised hand (front_of_face_m in front of the face)
+  /// at least this far to one side of the face, along the person's left-right axis: the other
+  /// hand reaching across the body does not get that far (none of the tracked hands of the 12
+  /// rendered takes of other people did, tracker seed 1; docs/tracking.md). Metres; <= 0 = off.
+  double raised_side_m = 0.4;
   /// A lost hand takes a blob front_of_face_m or more in front of the face whatever its side
   /// (pointing across the body) or memory (a hand raised in 2-3 frames leaves its memory where it
   /// hung) when the other hand is tracked resting on its own side, at least ambiguity_distance_m

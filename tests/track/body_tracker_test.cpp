@@ -172,6 +172,21 @@ TEST_F(BodyTrackerTest, HandsCrossingInDepthKeepTheirSides) {
   EXPECT_GE(both_observed, n - 4);
 }
 
+// Resting, the left hand still (0.30, 0.30, 2.42: less than front_of_face_m in front of the face)
+// and the right hand sweeping over to it in frames 10-13; from frame 14 on the right hand is out
+// of view until the caller places it.
+Pose RightHandSweepsToTheLeft(int i) {
+  Pose pose = Resting();
+  pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);
+  if (i >= 10 && i < 14) {
+    const double s = (i - 9) / 4.0;
+    pose.right_hand = Eigen::Vector3d(-0.28 + 0.31 * s, 0.30 - 0.02 * s, 2.35 - 0.05 * s);
+  } else if (i >= 14) {
+    pose.right_hand.reset();
+  }
+  return pose;
+}
+
 // The right hand sweeps over to the left one, which hangs still, and is lost there when it jumps
 // up in front of the face, pointing across the body (as the simulator's people do at a target on
 // their left). That makes the identities ambiguous.
@@ -188,14 +203,8 @@ AcrossTheBody PointAcrossTheBody(const FacePhoto& photo, const BodyTrackerOption
   BodyTracker tracker(Camera640(), options);
   AcrossTheBody out;
   for (int i = 0; i < kAcrossFrames; ++i) {
-    Pose pose = Resting();
-    pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);  // resting: < front_of_face_m in front
-    if (i >= 10 && i < 14) {
-      const double s = (i - 9) / 4.0;
-      pose.right_hand = Eigen::Vector3d(-0.28 + 0.31 * s, 0.30 - 0.02 * s, 2.35 - 0.05 * s);
-    } else if (i >= 14) {
-      pose.right_hand = Eigen::Vector3d(0.24, -0.18, 2.15);
-    }
+    Pose pose = RightHandSweepsToTheLeft(i);
+    if (i >= 14) pose.right_hand = Eigen::Vector3d(0.24, -0.18, 2.15);
     const auto frame = MakeFrame(Camera640(), photo, pose, i + 1);
     const BodyState state = tracker.Process(Input(frame, i));
     if (verbose) {
@@ -265,6 +274,47 @@ TEST_F(BodyTrackerTest, StillHandOnTheOtherSideSwapsNothing) {
   EXPECT_EQ(wrong, 0);
 }
 
+// The right hand sweeps over to the left one, which makes the identities ambiguous, and leaves
+// the view; the left hand then rises 0.45 m to the person's left of the face and 0.35 m in front
+// of it. No hand reaching across the body gets that far, so the raised hand is the left one
+// (HandRedetectionOptions::raised_side_m) once the right one is forgotten.
+struct RaisedFarSide {
+  int left_reported = 0, left_wrong = 0;
+  BodyTrackerSummary summary;
+};
+RaisedFarSide RaiseFarToTheSide(const FacePhoto& photo, const BodyTrackerOptions& options) {
+  BodyTracker tracker(Camera640(), options);
+  RaisedFarSide out;
+  for (int i = 0; i < 50; ++i) {
+    Pose pose = RightHandSweepsToTheLeft(i);
+    if (i >= 16) pose.left_hand = Eigen::Vector3d(0.45, -0.18, 2.15);
+    const auto frame = MakeFrame(Camera640(), photo, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    if (std::getenv("POINTING_TEST_VERBOSE")) PrintHands(i, state, frame.truth);
+    if (i < 16) continue;
+    if (state.left_hand.observed()) {
+      ++out.left_reported;
+      out.left_wrong += Error(state.left_hand, frame.truth.left_hand) >= 0.08;
+    }
+    out.left_wrong += state.right_hand.observed();
+  }
+  out.summary = tracker.summary();
+  return out;
+}
+
+TEST_F(BodyTrackerTest, AHandRaisedFarToOneSideSettlesTheAmbiguity) {
+  BodyTrackerOptions options;
+  options.redetection.steady_hand_m = 0.0;  // the still-hand rule would settle it otherwise
+  const RaisedFarSide with = RaiseFarToTheSide(photo_, options);
+  ASSERT_GE(with.summary.ambiguities, 1) << "the scene no longer makes the hands ambiguous";
+  EXPECT_GE(with.left_reported, 20);
+  EXPECT_EQ(with.left_wrong, 0);
+  options.redetection.raised_side_m = 0.0;
+  const RaisedFarSide without = RaiseFarToTheSide(photo_, options);
+  ASSERT_GE(without.summary.ambiguities, 1);
+  EXPECT_EQ(without.left_reported, 0);
+}
+
 // A still hand counts only while it keeps its track: here the face is covered while the hands
 // are ambiguous, so full detection drops every part, and meanwhile the hands change places (the
 // left one rises in front of the face, the right one comes to rest where the left one was). The
@@ -274,14 +324,7 @@ TEST_F(BodyTrackerTest, AHandFoundAgainAfterTheFaceWasLostIsNotAStillHand) {
   BodyTracker tracker(Camera640());
   int wrong = 0, covered_frames = 0;
   for (int i = 0; i < 45; ++i) {
-    Pose pose = Resting();
-    pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);
-    if (i >= 10 && i < 14) {
-      const double s = (i - 9) / 4.0;
-      pose.right_hand = Eigen::Vector3d(-0.28 + 0.31 * s, 0.30 - 0.02 * s, 2.35 - 0.05 * s);
-    } else if (i >= 14) {
-      pose.right_hand.reset();  // lost beside the left hand: ambiguous
-    }
+    Pose pose = RightHandSweepsToTheLeft(i);  // lost beside the left hand: ambiguous
     const bool covered = i >= 16 && i < 26;
     if (i >= 18) {
       pose.left_hand = Eigen::Vector3d(-0.20, -0.18, 2.15);
