@@ -41,9 +41,9 @@ struct HandDetectorOptions {
   /// StereoBM on a textured skin-coloured wall gives scattered false near depths, so such a
   /// candidate must have at least this share of its pixels measured in front, their median depth
   /// at most split_max_reach_m (an arm's reach, 0.386 H to the hand's centre) in front of the
-  /// person, and their median absolute deviation at most split_max_depth_mad_m. On the masks of
-  /// the 12 seed-1 rendered takes these keep 92 of 105 candidates on a hand and 488 of 7,229 others
-  /// (docs/tracking.md). Share, metres, metres.
+  /// person, and their median absolute deviation at most split_max_depth_mad_m. On the 12 seed-1
+  /// rendered takes (tracker seed 1) these keep 92 of the 105 candidates within 15 cm of a true
+  /// hand and 488 of the 7,229 others (docs/tracking.md). Share, metres, metres.
   double split_min_measured_share = 0.5;
   double split_max_reach_m = 0.7;
   double split_max_depth_mad_m = 0.1;
