@@ -8,6 +8,16 @@
 
 namespace pointing::detect {
 
+namespace {
+
+/// The bounding box of component i of cv::connectedComponentsWithStats' `stats`.
+cv::Rect ComponentBox(const cv::Mat& stats, int i) {
+  return cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                  stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+}
+
+}  // namespace
+
 HandDetector::HandDetector(const HandDetectorOptions& options) : options_(options) {
   POINTING_CHECK(options.opening_px >= 1, "HandDetectorOptions::opening_px must be >= 1");
   POINTING_CHECK(options.min_blob_area_m2 > 0.0,
@@ -103,10 +113,7 @@ void HandDetector::AllowInFront(const StereoCamera& camera, double depth_hint_m,
                          depth_hint_m) < options_.floor_margin_m) {
       continue;
     }
-    const cv::Rect box(outside_stats_.at<int>(i, cv::CC_STAT_LEFT),
-                       outside_stats_.at<int>(i, cv::CC_STAT_TOP),
-                       outside_stats_.at<int>(i, cv::CC_STAT_WIDTH),
-                       outside_stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+    const cv::Rect box = ComponentBox(outside_stats_, i);
     const std::optional<float> z =
         MedianDepth(box + mask_rect_.tl(), area, depth_hint_m, depth,
                     [&](int r, int c) { return outside_labels_.at<int>(r, c) == i; });
@@ -127,10 +134,7 @@ void HandDetector::AllowFrontOf(int component, const StereoCamera& camera, doubl
   // measured front_of_person_m or more in front of the person, closed by the hand's radius (a
   // hand's inside has little texture, so little depth) within the component, are its
   // candidates. Closing fills the hand without taking in the wall around it.
-  const cv::Rect box(outside_stats_.at<int>(component, cv::CC_STAT_LEFT),
-                     outside_stats_.at<int>(component, cv::CC_STAT_TOP),
-                     outside_stats_.at<int>(component, cv::CC_STAT_WIDTH),
-                     outside_stats_.at<int>(component, cv::CC_STAT_HEIGHT));
+  const cv::Rect box = ComponentBox(outside_stats_, component);
   cv::Mat z;
   const cv::Rect zr = depth->Roi(box + mask_rect_.tl(), depth_hint_m - options_.max_depth_offset_m,
                                  depth_hint_m + options_.background_search_m, &z);
@@ -171,9 +175,7 @@ void HandDetector::AllowFrontOf(int component, const StereoCamera& camera, doubl
   for (int j = 1; j < n; ++j) {
     const int area = front_stats_.at<int>(j, cv::CC_STAT_AREA);
     if (area < min_area || area > max_area) continue;
-    const cv::Rect part(
-        front_stats_.at<int>(j, cv::CC_STAT_LEFT), front_stats_.at<int>(j, cv::CC_STAT_TOP),
-        front_stats_.at<int>(j, cv::CC_STAT_WIDTH), front_stats_.at<int>(j, cv::CC_STAT_HEIGHT));
+    const cv::Rect part = ComponentBox(front_stats_, j);
     // StereoBM on a textured skin-coloured wall gives scattered false near depths: a hand is
     // mostly measured, at one depth, within an arm's reach in front of the person.
     values_.clear();
@@ -292,9 +294,7 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
         return du * du / a2 + dv * dv / b2 <= 1.0;
       };
       for (int i = 1; i < count; ++i) {
-        const cv::Rect blob(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
-                            stats_.at<int>(i, cv::CC_STAT_WIDTH),
-                            stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+        const cv::Rect blob = ComponentBox(stats_, i);
         const cv::Rect overlap = blob & local;
         if (overlap.empty()) continue;
         bool own = (blob & owned) == blob;
@@ -341,10 +341,7 @@ const std::vector<HandBlob>& HandDetector::Blobs(const cv::Mat& bgr, const SkinM
     if (blobs.size() == kMaxBlobs && area <= blobs.back().area_px) continue;
     HandBlob blob;
     blob.area_px = area;
-    blob.box =
-        cv::Rect(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
-                 stats_.at<int>(i, cv::CC_STAT_WIDTH), stats_.at<int>(i, cv::CC_STAT_HEIGHT)) +
-        mask_rect_.tl();
+    blob.box = ComponentBox(stats_, i) + mask_rect_.tl();
     blob.centre_px = cv::Point2d(centroids_.at<double>(i, 0) + mask_rect_.x,
                                  centroids_.at<double>(i, 1) + mask_rect_.y);
     blob.depth_m = depth_hint_m;

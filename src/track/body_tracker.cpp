@@ -256,13 +256,19 @@ bool InFrontOfFace(const Eigen::Vector3d& face, const Eigen::Vector3d& p,
   return face.z() - p.z() >= o.front_of_face_m;
 }
 
-/// +1 (-1): the hand is tracked, not failing, resting (not in front of the face) at least
-/// min_side_m on the person's left (right) of the face's vertical line; 0 otherwise.
+/// +1 (-1): the tracked, not failing hand lies at least margin_m on the person's left (right) of
+/// the face's vertical line, raised (in front of the face) or not as asked; 0 otherwise.
+int SideOfFace(const Part& p, const Eigen::Vector3d& face, const Eigen::Vector3d& person_left,
+               const HandRedetectionOptions& o, bool raised, double margin_m) {
+  if (!p.tracked || p.failing > 0 || InFrontOfFace(face, p.estimate, o) != raised) return 0;
+  const double along = person_left.dot(p.estimate - face);
+  return along >= margin_m ? 1 : (along <= -margin_m ? -1 : 0);
+}
+
+/// The side of a resting hand (not in front of the face), min_side_m off the face's line.
 int RestSide(const Part& p, const Eigen::Vector3d& face, const Eigen::Vector3d& person_left,
              const HandRedetectionOptions& o) {
-  if (!p.tracked || p.failing > 0 || InFrontOfFace(face, p.estimate, o)) return 0;
-  const double along = person_left.dot(p.estimate - face);
-  return along >= o.min_side_m ? 1 : (along <= -o.min_side_m ? -1 : 0);
+  return SideOfFace(p, face, person_left, o, false, o.min_side_m);
 }
 
 /// Window of a part at p_camera, pixels.
@@ -973,12 +979,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     // A raised hand raised_side_m or more to one side of the face is that side's: the other
     // hand, reaching across the body, does not get that far.
     const auto side_of = [&](const Part& p) {
-      const int rest = RestSide(p, face, person_left, ro);
-      if (rest != 0 || !(ro.raised_side_m > 0.0) || !p.tracked || p.failing > 0 ||
-          !InFrontOfFace(face, p.estimate, ro))
+      if (const int rest = RestSide(p, face, person_left, ro);
+          rest != 0 || !(ro.raised_side_m > 0.0))
         return rest;
-      const double along = person_left.dot(p.estimate - face);
-      return along >= ro.raised_side_m ? 1 : (along <= -ro.raised_side_m ? -1 : 0);
+      return SideOfFace(p, face, person_left, ro, true, ro.raised_side_m);
     };
     const int l = side_of(left);
     const int r = side_of(right);
