@@ -49,7 +49,11 @@ void HandDetector::Open(int k, cv::Mat* mask) {
   if (k <= 1) return;
   if (open_kernel_.cols != k)
     open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
-  cv::morphologyEx(*mask, *mask, cv::MORPH_OPEN, open_kernel_);
+  // Erosion then dilation by the reflected square. OpenCV's MORPH_OPEN anchors both at the
+  // centre, which for an even k (2 at 320x240) does not reflect the kernel: its result is
+  // shifted one pixel right and down and is not a subset of the mask.
+  cv::erode(*mask, *mask, open_kernel_, cv::Point(0, 0));
+  cv::dilate(*mask, *mask, open_kernel_, cv::Point(k - 1, k - 1));
 }
 
 double HandDetector::AreaPx(double area_m2, const StereoCamera& camera, double depth_m) {

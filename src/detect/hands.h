@@ -138,7 +138,8 @@ class HandDetector {
                     DepthProvider* depth);
   /// Side of the opening kernel at this camera's width (opening_px at 640x480), pixels.
   int OpeningPx(const StereoCamera& camera) const;
-  /// Opens a binary mask in place with a k x k square (k <= 1: unchanged).
+  /// Opens a binary mask in place with a k x k square (k <= 1: unchanged): the union of the k x k
+  /// squares inside the mask, for odd and even k alike.
   void Open(int k, cv::Mat* mask);
   /// Pixels of a frontal area at depth_m, pixels^2.
   static double AreaPx(double area_m2, const StereoCamera& camera, double depth_m);

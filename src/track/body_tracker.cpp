@@ -149,6 +149,7 @@ struct BodyTracker::Impl {
   // Which hand is which is unknown: a hand was lost near the other (hands crossing in front of
   // the body). Hands are not reported until they rest on their own sides again.
   bool hands_ambiguous = false;
+  int wrong_side_frames = 0;  ///< frames in a row both hands rested on the wrong sides
   // Per hand, since the ambiguity began: tracked on every frame and within
   // redetection.steady_hand_m of where it was then (`ambiguity_anchor`).
   std::array<bool, 3> steady_since_ambiguity{};
@@ -205,6 +206,7 @@ void BodyTracker::Reset() {
   }
   impl_->have_person = false;
   impl_->hands_ambiguous = false;
+  impl_->wrong_side_frames = 0;
   impl_->skin.reset();
 }
 
@@ -739,8 +741,12 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     } else {
       ++summary_.face_viola_jones;
     }
-    spdlog::debug("frame {}: face ({:.2f} {:.2f} {:.2f}) {}", input.frame, p_face.x(), p_face.y(),
-                  p_face.z(), guessed ? "upper-most" : "cascade");
+    spdlog::debug(
+        "frame {}: face ({:.2f} {:.2f} {:.2f}) {}, skin (Cr, Cb) ({:.1f} {:.1f}) sd ({:.1f} "
+        "{:.1f})",
+        input.frame, p_face.x(), p_face.y(), p_face.z(), guessed ? "upper-most" : "cascade",
+        m.skin->mean().x(), m.skin->mean().y(), std::sqrt(m.skin->covariance()(0, 0)),
+        std::sqrt(m.skin->covariance()(1, 1)));
     if (!m.parts[kHead].tracked) {
       init_part(kHead, p_face, measured);
       m.face_velocity_mps.setZero();
@@ -1002,6 +1008,28 @@ BodyState BodyTracker::Process(const FrameInput& input) {
                     by_sides ? "" : " by the still hand", swap ? " (swapped)" : "");
       m.hands_ambiguous = false;
     }
+  }
+  // Hands resting on the wrong sides (HandRedetectionOptions::wrong_side_frames).
+  if (options_.redetection.wrong_side_frames > 0 && !m.hands_ambiguous && m.parts[kHead].tracked) {
+    const auto& ro = options_.redetection;
+    const Eigen::Vector3d& face = m.parts[kHead].estimate;
+    const Eigen::Vector3d person_left =
+        PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
+    const auto forgotten = [&](const Part& p) { return !p.tracked && !Remembers(p, ro); };
+    const int l = RestSide(m.parts[kLeft], face, person_left, ro);
+    const int r = RestSide(m.parts[kRight], face, person_left, ro);
+    const bool wrong =
+        (l < 0 && (r > 0 || forgotten(m.parts[kRight]))) || (r > 0 && forgotten(m.parts[kLeft]));
+    m.wrong_side_frames = wrong ? m.wrong_side_frames + 1 : 0;
+    if (m.wrong_side_frames >= ro.wrong_side_frames) {
+      std::swap(m.parts[kLeft], m.parts[kRight]);
+      std::swap(m.hand_raised[0], m.hand_raised[1]);
+      ++summary_.identity_swaps;
+      m.wrong_side_frames = 0;
+      spdlog::debug("frame {}: hands rest on the wrong sides (swapped)", input.frame);
+    }
+  } else {
+    m.wrong_side_frames = 0;
   }
 
   m.last_time_s = input.time_s;

@@ -175,6 +175,13 @@ struct HandRedetectionOptions {
   /// hand reaching across the body does not get that far (none of the tracked hands of the 12
   /// rendered takes of other people did, tracker seed 1; docs/tracking.md). Metres; <= 0 = off.
   double raised_side_m = 0.4;
+  /// Hands that rest (not front_of_face_m in front of the face) at least min_side_m on the wrong
+  /// side of the face for this many frames in a row are swapped: both, the left one on the
+  /// person's right and the right one on the left, or one while the other is lost without
+  /// memory (the paper's side rule would name a lone blob there the same way). A wrong start (two
+  /// blobs, one of them no hand) or an exchange the ambiguity did not catch. Frames; <= 0 = off
+  /// (docs/tracking.md, "Hands resting on the wrong sides").
+  int wrong_side_frames = 2;
   /// A lost hand takes a blob front_of_face_m or more in front of the face whatever its side
   /// (pointing across the body) or memory (a hand raised in 2-3 frames leaves its memory where it
   /// hung) when the other hand is tracked resting on its own side, at least ambiguity_distance_m
@@ -279,7 +286,7 @@ struct BodyTrackerSummary {
   std::int64_t person_refreshes = 0;     ///< person components segmented again for a lost hand
   std::int64_t removed_particles = 0;    ///< by repulsion
   std::int64_t ambiguities = 0;          ///< times the hands' identities became ambiguous
-  std::int64_t identity_swaps = 0;       ///< hand tracks swapped after an ambiguity
+  std::int64_t identity_swaps = 0;       ///< hand tracks swapped (an ambiguity, wrong_side_frames)
   std::array<std::int64_t, 3> observed_frames{};  ///< head, left hand, right hand
   std::string BriefReport() const;
 };

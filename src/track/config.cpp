@@ -220,6 +220,7 @@ std::span<const Field<HandRedetectionOptions>> FieldsOf(const HandRedetectionOpt
       POINTING_FIELD(S, steady_hand_m),
       POINTING_FIELD(S, front_of_face_m),
       POINTING_FIELD(S, raised_side_m),
+      POINTING_FIELD(S, wrong_side_frames),
       POINTING_FIELD(S, raised_hand_any_side),
       POINTING_FIELD(S, use_person_mask),
       POINTING_FIELD(S, mask_refresh_frames),

@@ -78,6 +78,33 @@ TEST(HandDetector, NoSkinNoHands) {
   EXPECT_FALSE(hands.left || hands.right);
 }
 
+// At 320x240 the opening kernel is 2 x 2 (opening_px 3 at 640x480). OpenCV's MORPH_OPEN with
+// an even kernel shifts the mask by one pixel right and down; the hand's pixels must stay put.
+TEST(HandDetector, TheOpeningKeepsAHandInPlaceAtHalfResolution) {
+  const StereoCamera camera{400.0, 159.5, 119.5, 0.09, 320, 240};
+  cv::Mat image(240, 320, CV_8UC3, cv::Scalar(120, 120, 120));
+  PersonRegion person;
+  person.box = cv::Rect(115, 30, 90, 210);
+  person.depth_m = 2.5;
+  person.mask = cv::Mat(person.box.size(), CV_8UC1, cv::Scalar(255));
+  cv::rectangle(image, person.box, cv::Scalar(170, 90, 40), cv::FILLED);
+  const cv::Rect face(145, 35, 28, 32);
+  cv::rectangle(image, face, kSkin, cv::FILLED);
+  const cv::Rect hand(120, 150, 12, 10);  // pixels 120..131 x 150..159
+  cv::rectangle(image, hand, kSkin, cv::FILLED);
+  image.at<cv::Vec3b>(200, 190) = cv::Vec3b(120, 150, 205);  // a speck the opening removes
+  const auto model = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(model.has_value());
+  HandDetector detector;
+  const HandDetection hands = detector.Detect(image, *model, person, face, camera, nullptr);
+  EXPECT_EQ(hands.blobs, 1);
+  ASSERT_TRUE(hands.right.has_value());
+  EXPECT_EQ(hands.right->box, hand);
+  EXPECT_DOUBLE_EQ(hands.right->area_px, hand.area());
+  EXPECT_NEAR(hands.right->centre_px.x, 125.5, 1e-9);
+  EXPECT_NEAR(hands.right->centre_px.y, 154.5, 1e-9);
+}
+
 // The person's depth component covers the torso only (a stretched arm has no coarse depth):
 // skin outside it is a hand only where its own depth is front_of_person_m nearer than the person.
 TEST(HandDetector, SkinOutsideThePersonMaskCountsOnlyInFrontOfThePerson) {

@@ -42,7 +42,8 @@ class RobotConfig : public ::testing::Test {
     return s.str();
   }
 
-  // 160 frames hold the first two gestures and a guidance (frame 94 at seed 1).
+  // 160 frames hold the first two gestures and the cursor events of the first (frames 58-70 at
+  // seed 1).
   static constexpr int kFrames = 160;
   testing::ScratchDir dir_;
 };
@@ -55,7 +56,7 @@ TEST_F(RobotConfig, PrintedConfigRunsLikeNoConfig) {
   ASSERT_EQ(Run("", Path("plain.jsonl")), 0);
   ASSERT_EQ(Run("--config " + Path("printed.yml").string(), Path("configured.jsonl")), 0);
   const std::string plain = Read(Path("plain.jsonl"));
-  EXPECT_NE(plain.find("\"guidance\""), std::string::npos);
+  EXPECT_NE(plain.find("\"cursor\""), std::string::npos);  // the run has task events
   EXPECT_EQ(Read(Path("configured.jsonl")), plain);
   // A changed tracker key reaches the tracker: another seed of its particle filters changes the
   // events. (The trunk turn no longer does: it turns only the shoulders, which the shipped

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 #include <spdlog/spdlog.h>
@@ -313,6 +314,57 @@ TEST_F(BodyTrackerTest, AHandRaisedFarToOneSideSettlesTheAmbiguity) {
   const RaisedFarSide without = RaiseFarToTheSide(photo_, options);
   ASSERT_GE(without.summary.ambiguities, 1);
   EXPECT_EQ(without.left_reported, 0);
+}
+
+// A wrong start: the right hand rests on the person's left (say on the left hip) while the left
+// one is out of view, so the first detection names it the left hand (the paper's side rule). It
+// goes back to its own side, followed by the "left" track, and from frame 14 the left hand is in
+// view on its side. The "left" track then rests on the wrong side while the right one was never
+// tracked; with other_side_prior > 0 the free right track takes the left hand, and both rest on
+// the wrong sides (HandRedetectionOptions::wrong_side_frames).
+struct WrongStart {
+  int named_right = 0, named_wrong = 0;  // from frame 25 on
+  BodyTrackerSummary summary;
+};
+WrongStart StartOnTheWrongSide(const FacePhoto& photo, const BodyTrackerOptions& options) {
+  BodyTracker tracker(Camera640(), options);
+  WrongStart out;
+  for (int i = 0; i < 40; ++i) {
+    Pose pose = Resting();
+    const double s = std::clamp((i - 3) / 8.0, 0.0, 1.0);
+    // Both less than front_of_face_m in front of the face: resting.
+    pose.right_hand = Eigen::Vector3d(0.22 - 0.50 * s, 0.30, 2.42);
+    pose.left_hand = Eigen::Vector3d(0.30, 0.30, 2.42);
+    if (i < 14) pose.left_hand.reset();
+    const auto frame = MakeFrame(Camera640(), photo, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    if (std::getenv("POINTING_TEST_VERBOSE")) PrintHands(i, state, frame.truth);
+    if (i < 25) continue;
+    for (const auto& [part, own, other] :
+         {std::tuple{&state.left_hand, frame.truth.left_hand, frame.truth.right_hand},
+          std::tuple{&state.right_hand, frame.truth.right_hand, frame.truth.left_hand}}) {
+      if (!part->observed()) continue;
+      out.named_right += Error(*part, own) < 0.08;
+      out.named_wrong += Error(*part, other) < 0.08;
+    }
+  }
+  out.summary = tracker.summary();
+  return out;
+}
+
+TEST_F(BodyTrackerTest, HandsRestingOnTheWrongSidesAreSwapped) {
+  BodyTrackerOptions options;
+  for (const double other_side_prior : {0.0, 0.5}) {
+    options.redetection.other_side_prior = other_side_prior;
+    const WrongStart with = StartOnTheWrongSide(photo_, options);
+    EXPECT_GE(with.summary.identity_swaps, 1) << other_side_prior;
+    EXPECT_GE(with.named_right, 20) << other_side_prior;  // of 30 (15 frames, two hands)
+    EXPECT_EQ(with.named_wrong, 0) << other_side_prior;
+  }
+  options.redetection.wrong_side_frames = 0;
+  const WrongStart without = StartOnTheWrongSide(photo_, options);
+  EXPECT_EQ(without.summary.identity_swaps, 0);
+  EXPECT_GE(without.named_wrong, 20) << "the scene no longer starts on the wrong side";
 }
 
 // A still hand counts only while it keeps its track: here the face is covered while the hands
