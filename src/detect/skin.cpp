@@ -88,7 +88,7 @@ double SkinModel::Distance2(int b, int g, int r) const {
   const int y = Luma(b, g, r);
   int cb = 0;
   const int cr = Chroma(b, r, y, &cb);
-  const Eigen::Vector2d d(cr - mean_.x(), cb - mean_.y());
+  const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - mean_ - luma_slope_ * LumaOffset(y);
   return d.dot(information_ * d);
 }
 
@@ -145,7 +145,7 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
         if (y < min_luma || y > options.max_luma) continue;
         int cb = 0;
         const int cr = Chroma(b, red, y, &cb);
-        f(cr, cb);
+        f(cr, cb, y);
       }
     }
   };
@@ -154,7 +154,7 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
   std::vector<float>& histogram = scratch_histogram_;
   histogram.assign(bins * bins, 0.f);
   int usable = 0;
-  for_each_chroma([&](int cr, int cb) {
+  for_each_chroma([&](int cr, int cb, int) {
     histogram[(cr >> shift) * bins + (cb >> shift)] += 1.f;
     ++usable;
   });
@@ -163,34 +163,50 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
   // the pixels within trim_distance of the previous fit.
   const float peak = *std::max_element(histogram.begin(), histogram.end());
   int kept = 0;
-  for_each_chroma([&](int cr, int cb) {
+  for_each_chroma([&](int cr, int cb, int) {
     kept += histogram[(cr >> shift) * bins + (cb >> shift)] >= options.mode_fraction * peak;
   });
   if (kept < options.min_pixels) return false;
+  // Trimmed fits of the mean chroma as a line in luma (luma_slope_min_spread) and of the
+  // covariance of the pixels about it.
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d slope = Eigen::Vector2d::Zero();
+  double centre = 0.0;
   Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();
-  Eigen::Vector2d trim_mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d trim_mean = Eigen::Vector2d::Zero(), trim_slope = Eigen::Vector2d::Zero();
+  double trim_centre = 0.0;
   Eigen::Matrix2d trim_info = Eigen::Matrix2d::Identity();
   const double t2 = options.trim_distance * options.trim_distance;
+  const double min_spread2 = options.luma_slope_min_spread * options.luma_slope_min_spread;
+  double var_y = 0.0;
   for (int iteration = 0; iteration <= options.trim_iterations; ++iteration) {
-    const auto keep = [&](int cr, int cb) {
+    const auto keep = [&](int cr, int cb, int y) {
       if (iteration == 0) {
         return histogram[(cr >> shift) * bins + (cb >> shift)] >= options.mode_fraction * peak;
       }
-      const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - trim_mean;
+      const Eigen::Vector2d d =
+          Eigen::Vector2d(cr, cb) - trim_mean - trim_slope * (y - trim_centre);
       return d.dot(trim_info * d) <= t2;
     };
-    mean.setZero();
+    Eigen::Vector2d sum_c = Eigen::Vector2d::Zero(), sum_cy = Eigen::Vector2d::Zero();
+    double sum_y = 0.0, sum_yy = 0.0;
     int n = 0;
-    for_each_chroma([&](int cr, int cb) {
-      if (keep(cr, cb)) mean += Eigen::Vector2d(cr, cb), ++n;
+    for_each_chroma([&](int cr, int cb, int y) {
+      if (!keep(cr, cb, y)) return;
+      const Eigen::Vector2d c(cr, cb);
+      sum_c += c, sum_cy += c * y, sum_y += y, sum_yy += static_cast<double>(y) * y, ++n;
     });
     if (n < options.min_pixels) return false;
-    mean /= n;
+    centre = sum_y / n;
+    mean = sum_c / n;
+    var_y = sum_yy / n - centre * centre;
+    slope = options.luma_slope_min_spread > 0.0 && var_y >= min_spread2
+                ? Eigen::Vector2d((sum_cy / n - mean * centre) / var_y)
+                : Eigen::Vector2d::Zero();
     cov.setZero();
-    for_each_chroma([&](int cr, int cb) {
-      if (!keep(cr, cb)) return;
-      const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - mean;
+    for_each_chroma([&](int cr, int cb, int y) {
+      if (!keep(cr, cb, y)) return;
+      const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - mean - slope * (y - centre);
       cov += d * d.transpose();
     });
     cov /= n;
@@ -198,7 +214,19 @@ bool SkinModel::Refit(const cv::Mat& bgr, const cv::Rect& face) {
     cov(1, 1) = std::max(cov(1, 1), options.variance_floor);
     if (iteration == options.trim_iterations) break;
     trim_mean = mean;
+    trim_slope = slope;
+    trim_centre = centre;
     trim_info = cov.inverse();
+  }
+  luma_slope_ = slope;
+  luma_centre_ = centre;
+  luma_reach_ = options.luma_line_sigmas > 0.0
+                    ? options.luma_line_sigmas * std::sqrt(std::max(0.0, var_y))
+                    : std::numeric_limits<double>::infinity();
+  for (int y = 0; y < 256; ++y) {
+    const double dy = LumaOffset(y);
+    chroma_shift_[static_cast<std::size_t>(y)] = {static_cast<int>(std::lround(slope.x() * dy)),
+                                                  static_cast<int>(std::lround(slope.y() * dy))};
   }
   min_luma_ = min_luma;
   SetGaussian(mean, cov);
@@ -241,8 +269,11 @@ ChromaHistogram SkinModel::Histogram(const cv::Mat& bgr, const cv::Rect& roi) co
       if (y >= min_luma_ && y <= options_.max_luma) {
         int cb = 0;
         const int cr = Chroma(b, red, y, &cb);
-        const int i = static_cast<int>(std::floor((cr - mean_.x()) / sd_cr + 3.5));
-        const int j = static_cast<int>(std::floor((cb - mean_.y()) / sd_cb + 3.5));
+        const double dy = LumaOffset(y);
+        const int i =
+            static_cast<int>(std::floor((cr - mean_.x() - luma_slope_.x() * dy) / sd_cr + 3.5));
+        const int j =
+            static_cast<int>(std::floor((cb - mean_.y() - luma_slope_.y() * dy) / sd_cb + 3.5));
         if (i >= 0 && i < 7 && j >= 0 && j < 7) bin = i * 7 + j;
       }
       h[bin] += 1.f;

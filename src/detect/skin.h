@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,17 @@ struct SkinModelOptions {
   int dark_face_min_luma = 15;
   /// Fewer usable face pixels than this -> no model.
   int min_pixels = 40;
+  /// Skin's chroma moves with its brightness (shading darkens it towards lower Cr and higher Cb;
+  /// Hsu, Abdel-Mottaleb and Jain, IEEE PAMI 24(5), 2002, Sec. 2.2: the skin cluster in YCbCr
+  /// depends on Y): the model's mean is fitted as a line in luma, Cr and Cb each a + b (Y - Y0)
+  /// with Y0 the face's mean luma, and a pixel's distance is taken from the mean at its own luma.
+  /// The slope is fitted only when the face's luma has at least this standard deviation (8-bit
+  /// units), else it is 0 (the constant mean); <= 0 = never (the constant mean of Jones-Rehg).
+  double luma_slope_min_spread = 4.0;
+  /// The line is followed within this many standard deviations of the face's luma around Y0;
+  /// beyond, the mean stays at the line's end (the line is fitted to the face's pixels only).
+  /// <= 0 = no limit.
+  double luma_line_sigmas = 2.0;
 
   /// The dark-face floor's options are in range (face_luma_share and dark_face_fraction in
   /// [0, 1], dark_face_min_luma >= 0); `why` names the first that is not.
@@ -93,7 +105,12 @@ class SkinModel {
   /// Colour distribution of all pixels of `roi` (see ChromaHistogram).
   ChromaHistogram Histogram(const cv::Mat& bgr, const cv::Rect& roi) const;
 
+  /// The mean chroma at the face's mean luma (luma_centre()), and its change per luma unit.
   const Eigen::Vector2d& mean() const { return mean_; }
+  const Eigen::Vector2d& luma_slope() const { return luma_slope_; }
+  double luma_centre() const { return luma_centre_; }
+  /// The luma offset from luma_centre() the line is followed at for a pixel of luma y.
+  double LumaOffset(int y) const { return std::clamp(y - luma_centre_, -luma_reach_, luma_reach_); }
   const Eigen::Matrix2d& covariance() const { return covariance_; }
   /// The dark luma floor in use: options.min_luma, or lower for a dark face (face_luma_share).
   int min_luma() const { return min_luma_; }
@@ -107,10 +124,12 @@ class SkinModel {
     *cb = std::clamp(((b - y) * 144 >> 8) + 128, 0, 255);           // 0.564 (B - Y) + 128
     return cr;
   }
-  static int Index(int b, int r, int y) {
+  /// The table's index of a colour: its chroma moved to the face's mean luma (chroma_shift_).
+  int Index(int b, int r, int y) const {
     int cb = 0;
     const int cr = Chroma(b, r, y, &cb);
-    return (cr << 8) | cb;
+    const auto& shift = chroma_shift_[static_cast<std::size_t>(y)];
+    return (std::clamp(cr - shift[0], 0, 255) << 8) | std::clamp(cb - shift[1], 0, 255);
   }
   explicit SkinModel(const SkinModelOptions& options);  ///< no table yet: Refit next
   void SetGaussian(const Eigen::Vector2d& mean_crcb, const Eigen::Matrix2d& covariance);
@@ -118,6 +137,11 @@ class SkinModel {
 
   SkinModelOptions options_;
   Eigen::Vector2d mean_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d luma_slope_ = Eigen::Vector2d::Zero();  ///< d(Cr, Cb) / dY
+  double luma_centre_ = 0.0;
+  double luma_reach_ = std::numeric_limits<double>::infinity();  ///< luma_line_sigmas x sd
+  /// Per luma, the (Cr, Cb) the mean moves by from luma_centre_, rounded (Index subtracts it).
+  std::array<std::array<int, 2>, 256> chroma_shift_{};
   Eigen::Matrix2d covariance_ = Eigen::Matrix2d::Identity();
   Eigen::Matrix2d information_ = Eigen::Matrix2d::Identity();  ///< inverse inflated covariance
   std::vector<std::uint8_t> lut_;                              ///< 256 x 256 over (Cr, Cb)

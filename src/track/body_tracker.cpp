@@ -743,10 +743,11 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
     spdlog::debug(
         "frame {}: face ({:.2f} {:.2f} {:.2f}) {}, skin (Cr, Cb) ({:.1f} {:.1f}) sd ({:.1f} "
-        "{:.1f})",
+        "{:.1f}) at luma {:.0f}, per luma ({:.2f} {:.2f})",
         input.frame, p_face.x(), p_face.y(), p_face.z(), guessed ? "upper-most" : "cascade",
         m.skin->mean().x(), m.skin->mean().y(), std::sqrt(m.skin->covariance()(0, 0)),
-        std::sqrt(m.skin->covariance()(1, 1)));
+        std::sqrt(m.skin->covariance()(1, 1)), m.skin->luma_centre(), m.skin->luma_slope().x(),
+        m.skin->luma_slope().y());
     if (!m.parts[kHead].tracked) {
       init_part(kHead, p_face, measured);
       m.face_velocity_mps.setZero();

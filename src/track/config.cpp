@@ -73,14 +73,22 @@ std::span<const Field<detect::FaceDetectorOptions>> FieldsOf(const detect::FaceD
 
 std::span<const Field<detect::SkinModelOptions>> FieldsOf(const detect::SkinModelOptions&) {
   using S = detect::SkinModelOptions;
-  static const Field<S> fields[] = {
-      POINTING_FIELD(S, inner_fraction),     POINTING_FIELD(S, histogram_bins),
-      POINTING_FIELD(S, mode_fraction),      POINTING_FIELD(S, trim_iterations),
-      POINTING_FIELD(S, trim_distance),      POINTING_FIELD(S, max_distance),
-      POINTING_FIELD(S, variance_floor),     POINTING_FIELD(S, covariance_inflation),
-      POINTING_FIELD(S, min_luma),           POINTING_FIELD(S, max_luma),
-      POINTING_FIELD(S, face_luma_share),    POINTING_FIELD(S, dark_face_fraction),
-      POINTING_FIELD(S, dark_face_min_luma), POINTING_FIELD(S, min_pixels)};
+  static const Field<S> fields[] = {POINTING_FIELD(S, inner_fraction),
+                                    POINTING_FIELD(S, histogram_bins),
+                                    POINTING_FIELD(S, mode_fraction),
+                                    POINTING_FIELD(S, trim_iterations),
+                                    POINTING_FIELD(S, trim_distance),
+                                    POINTING_FIELD(S, max_distance),
+                                    POINTING_FIELD(S, variance_floor),
+                                    POINTING_FIELD(S, covariance_inflation),
+                                    POINTING_FIELD(S, min_luma),
+                                    POINTING_FIELD(S, max_luma),
+                                    POINTING_FIELD(S, face_luma_share),
+                                    POINTING_FIELD(S, dark_face_fraction),
+                                    POINTING_FIELD(S, dark_face_min_luma),
+                                    POINTING_FIELD(S, min_pixels),
+                                    POINTING_FIELD(S, luma_slope_min_spread),
+                                    POINTING_FIELD(S, luma_line_sigmas)};
   return fields;
 }
 

@@ -34,7 +34,10 @@ cv::Mat FaceImage(cv::Rect* face, const cv::Scalar& skin_bgr = kSkin) {
 TEST(SkinModel, MeanIsTheSkinChroma) {
   cv::Rect face;
   const cv::Mat image = FaceImage(&face);
-  const auto model = SkinModel::FromFace(image, face);
+  // The constant mean (Jones-Rehg): the face's sensor noise alone gives a luma slope.
+  SkinModelOptions constant;
+  constant.luma_slope_min_spread = 0.0;
+  const auto model = SkinModel::FromFace(image, face, constant);
   ASSERT_TRUE(model.has_value());
   // Independent reference: OpenCV's own BGR -> YCrCb conversion of the skin colour.
   cv::Mat bgr(1, 1, CV_8UC3, kSkin), ycrcb;
@@ -83,6 +86,53 @@ TEST(SkinModel, ClassifiesSkinUnderShadingAndRejectsOtherColours) {
   EXPECT_FALSE(model->IsSkin(60, 160, 60));    // green
   EXPECT_FALSE(model->IsSkin(128, 128, 128));  // grey wall
   EXPECT_FALSE(model->IsSkin(10, 12, 20));     // too dark for chroma
+}
+
+// A face lit from one side: the skin colour scaled by k = 0.55..1.0 across the box (no noise, so
+// the luma spread is the shading's). Scaling RGB by k scales Y, Cr - 128 and Cb - 128 alike, so
+// the chroma of this skin moves along the line C = 128 + (C1 - 128) Y / Y1 through its unshaded
+// colour (Y1, C1): slope (C1 - 128) / Y1.
+TEST(SkinModel, TheMeanChromaFollowsTheLumaOfAShadedFace) {
+  const cv::Rect face(50, 40, 100, 120);
+  cv::Mat image(200, 200, CV_8UC3, cv::Scalar(200, 110, 40));
+  for (int x = face.x; x < face.br().x; ++x) {
+    const double k = 0.55 + 0.45 * (x - face.x) / (face.width - 1.0);
+    image(cv::Rect(x, face.y, 1, face.height)).setTo(kSkin * k);
+  }
+  cv::Mat skin(1, 1, CV_8UC3, kSkin), ycrcb;
+  cv::cvtColor(skin, ycrcb, cv::COLOR_BGR2YCrCb);
+  const cv::Vec3b unshaded = ycrcb.at<cv::Vec3b>(0, 0);
+  SkinModelOptions unlimited;
+  unlimited.luma_line_sigmas = 0.0;
+  const auto model = SkinModel::FromFace(image, face, unlimited);
+  ASSERT_TRUE(model.has_value());
+  EXPECT_NEAR(model->luma_slope().x(), (unshaded[1] - 128.0) / unshaded[0], 0.01);
+  EXPECT_NEAR(model->luma_slope().y(), (unshaded[2] - 128.0) / unshaded[0], 0.01);
+  // The skin at 0.35 of its brightness, darker than any pixel of the face, lies on the line:
+  // nearer the luma model than the constant mean.
+  const cv::Scalar deep = kSkin * 0.35;
+  // By default the line is followed within 2 sd of the face's luma only: there the mean stops.
+  const auto limited = SkinModel::FromFace(image, face);
+  ASSERT_TRUE(limited.has_value());
+  EXPECT_EQ(limited->luma_slope(), model->luma_slope());
+  const int y_deep =
+      static_cast<int>(std::lround(0.299 * deep[2] + 0.587 * deep[1] + 0.114 * deep[0]));
+  EXPECT_LT(limited->LumaOffset(y_deep), 0.0);
+  EXPECT_GT(limited->LumaOffset(y_deep), y_deep - limited->luma_centre());
+  EXPECT_GT(limited->Distance2(deep[0], deep[1], deep[2]),
+            model->Distance2(deep[0], deep[1], deep[2]));
+  SkinModelOptions constant;
+  constant.luma_slope_min_spread = 0.0;
+  const auto flat = SkinModel::FromFace(image, face, constant);
+  ASSERT_TRUE(flat.has_value());
+  EXPECT_EQ(flat->luma_slope(), Eigen::Vector2d::Zero());
+  EXPECT_TRUE(model->IsSkin(deep[0], deep[1], deep[2]));
+  EXPECT_LT(model->Distance2(deep[0], deep[1], deep[2]),
+            0.5 * flat->Distance2(deep[0], deep[1], deep[2]));
+  // Other colours stay out.
+  EXPECT_FALSE(model->IsSkin(200, 110, 40));   // blue shirt
+  EXPECT_FALSE(model->IsSkin(128, 128, 128));  // grey wall
+  EXPECT_FALSE(model->IsSkin(60, 160, 60));    // green
 }
 
 TEST(SkinModel, ADarkFaceLowersTheLumaFloor) {
@@ -137,8 +187,11 @@ TEST(SkinModel, ADarkFaceLowersTheLumaFloor) {
   const auto lowered = SkinModel::FromFace(FaceImage(&face, cv::Scalar(30, 45, 62)), face, any);
   ASSERT_TRUE(lowered.has_value());
   EXPECT_LT(lowered->min_luma(), 35);
-  // A light face keeps min_luma: BGR (0, 17, 77), luma 33, has nearly its chroma but is not skin.
-  const auto light = SkinModel::FromFace(FaceImage(&face), face);
+  // A light face keeps min_luma: BGR (0, 17, 77), luma 33, has nearly its chroma but is not skin
+  // (its chroma near the constant mean: the luma slope would move the mean away at luma 33).
+  SkinModelOptions constant;
+  constant.luma_slope_min_spread = 0.0;
+  const auto light = SkinModel::FromFace(FaceImage(&face), face, constant);
   ASSERT_TRUE(light.has_value());
   EXPECT_EQ(light->min_luma(), 35);
   ASSERT_LE(light->Distance2(0, 17, 77), 9.0);
