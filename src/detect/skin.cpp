@@ -88,7 +88,7 @@ double SkinModel::Distance2(int b, int g, int r) const {
   const int y = Luma(b, g, r);
   int cb = 0;
   const int cr = Chroma(b, r, y, &cb);
-  const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - mean_ - luma_slope_ * LumaOffset(y);
+  const Eigen::Vector2d d = Eigen::Vector2d(cr, cb) - MeanAt(y);
   return d.dot(information_ * d);
 }
 
@@ -269,11 +269,9 @@ ChromaHistogram SkinModel::Histogram(const cv::Mat& bgr, const cv::Rect& roi) co
       if (y >= min_luma_ && y <= options_.max_luma) {
         int cb = 0;
         const int cr = Chroma(b, red, y, &cb);
-        const double dy = LumaOffset(y);
-        const int i =
-            static_cast<int>(std::floor((cr - mean_.x() - luma_slope_.x() * dy) / sd_cr + 3.5));
-        const int j =
-            static_cast<int>(std::floor((cb - mean_.y() - luma_slope_.y() * dy) / sd_cb + 3.5));
+        const Eigen::Vector2d mean = MeanAt(y);
+        const int i = static_cast<int>(std::floor((cr - mean.x()) / sd_cr + 3.5));
+        const int j = static_cast<int>(std::floor((cb - mean.y()) / sd_cb + 3.5));
         if (i >= 0 && i < 7 && j >= 0 && j < 7) bin = i * 7 + j;
       }
       h[bin] += 1.f;

@@ -111,6 +111,8 @@ class SkinModel {
   double luma_centre() const { return luma_centre_; }
   /// The luma offset from luma_centre() the line is followed at for a pixel of luma y.
   double LumaOffset(int y) const { return std::clamp(y - luma_centre_, -luma_reach_, luma_reach_); }
+  /// The model's mean chroma for a pixel of luma y.
+  Eigen::Vector2d MeanAt(int y) const { return mean_ + luma_slope_ * LumaOffset(y); }
   const Eigen::Matrix2d& covariance() const { return covariance_; }
   /// The dark luma floor in use: options.min_luma, or lower for a dark face (face_luma_share).
   int min_luma() const { return min_luma_; }

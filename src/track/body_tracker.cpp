@@ -149,7 +149,7 @@ struct BodyTracker::Impl {
   // Which hand is which is unknown: a hand was lost near the other (hands crossing in front of
   // the body). Hands are not reported until they rest on their own sides again.
   bool hands_ambiguous = false;
-  int wrong_side_frames = 0;  ///< frames in a row both hands rested on the wrong sides
+  int wrong_side_frames = 0;  ///< frames in a row the hands rested on the wrong sides
   // Per hand, since the ambiguity began: tracked on every frame and within
   // redetection.steady_hand_m of where it was then (`ambiguity_anchor`).
   std::array<bool, 3> steady_since_ambiguity{};
@@ -250,6 +250,11 @@ Eigen::Vector3d PersonLeft(const Eigen::Vector3d& face, const Eigen::Vector3d& v
 /// A hand lost at most memory_frames ago still remembers where it was.
 bool Remembers(const Part& p, const HandRedetectionOptions& o) {
   return p.has_memory && p.frames_since_good <= o.memory_frames;
+}
+
+/// A hand lost with no memory left: the paper's side rule would name a blob for it afresh.
+bool Forgotten(const Part& p, const HandRedetectionOptions& o) {
+  return !p.tracked && !Remembers(p, o);
 }
 
 /// p is at least front_of_face_m nearer the camera than the face: a raised or crossed hand.
@@ -973,7 +978,6 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Eigen::Vector3d& face = m.parts[kHead].estimate;
     const Eigen::Vector3d person_left =
         PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
-    const auto forgotten = [&](const Part& p) { return !p.tracked && !Remembers(p, ro); };
     const auto raised_apart = [&](int raised, int resting) {
       const Part& a = m.parts[raised];
       const Part& b = m.parts[resting];
@@ -993,8 +997,8 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     };
     const int l = side_of(left);
     const int r = side_of(right);
-    const bool by_sides =
-        (l != 0 && r != 0 && l != r) || (l != 0 && forgotten(right)) || (r != 0 && forgotten(left));
+    const bool by_sides = (l != 0 && r != 0 && l != r) || (l != 0 && Forgotten(right, ro)) ||
+                          (r != 0 && Forgotten(left, ro));
     // The still hand kept its track, so it is told apart only on its own side, never swapped
     // (on the other side it is more likely a false blob than the other hand).
     const bool by_still_hand =
@@ -1016,11 +1020,10 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     const Eigen::Vector3d& face = m.parts[kHead].estimate;
     const Eigen::Vector3d person_left =
         PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
-    const auto forgotten = [&](const Part& p) { return !p.tracked && !Remembers(p, ro); };
     const int l = RestSide(m.parts[kLeft], face, person_left, ro);
     const int r = RestSide(m.parts[kRight], face, person_left, ro);
-    const bool wrong =
-        (l < 0 && (r > 0 || forgotten(m.parts[kRight]))) || (r > 0 && forgotten(m.parts[kLeft]));
+    const bool wrong = (l < 0 && (r > 0 || Forgotten(m.parts[kRight], ro))) ||
+                       (r > 0 && Forgotten(m.parts[kLeft], ro));
     m.wrong_side_frames = wrong ? m.wrong_side_frames + 1 : 0;
     if (m.wrong_side_frames >= ro.wrong_side_frames) {
       std::swap(m.parts[kLeft], m.parts[kRight]);
