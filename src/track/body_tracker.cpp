@@ -128,6 +128,7 @@ struct BodyTracker::Impl {
   detect::HandDetector hands;
   detect::PersonSegmenter persons;
   std::optional<detect::SkinModel> skin;
+  bool skin_from_cascade = false;  // `skin` was last fitted on a Viola-Jones face
   TorsoEstimator torso;
   // Each hand (left, right) was raised when last observed: a raised hand that is lost may
   // still be in front of the trunk (track/torso.h, max_hold_s).
@@ -208,6 +209,7 @@ void BodyTracker::Reset() {
   impl_->hands_ambiguous = false;
   impl_->wrong_side_frames = 0;
   impl_->skin.reset();
+  impl_->skin_from_cascade = false;
 }
 
 namespace {
@@ -735,24 +737,30 @@ BodyState BodyTracker::Process(const FrameInput& input) {
           input.frame, p_face.x(), p_face.y(), p_face.z(), chosen->depth_m - p_face.z());
       return;
     }
-    // A new skin model from this face (refitted in place after the first: no allocation).
-    const bool fitted =
-        m.skin ? m.skin->Refit(input.left, chosen_face->box)
-               : (m.skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin))
-                     .has_value();
-    if (!fitted) return;
+    // A new skin model from this face (refitted in place after the first: no allocation),
+    // unless a guess would replace a cascade face's model.
+    const bool keep = guessed && m.skin && m.skin_from_cascade && ro.fallback_keeps_cascade_skin;
+    if (!keep) {
+      const bool fitted =
+          m.skin
+              ? m.skin->Refit(input.left, chosen_face->box)
+              : (m.skin = detect::SkinModel::FromFace(input.left, chosen_face->box, options_.skin))
+                    .has_value();
+      if (!fitted) return;
+      m.skin_from_cascade = !guessed;
+    }
     if (guessed) {
       ++summary_.face_fallback;
     } else {
       ++summary_.face_viola_jones;
     }
     spdlog::debug(
-        "frame {}: face ({:.2f} {:.2f} {:.2f}) {}, skin (Cr, Cb) ({:.1f} {:.1f}) sd ({:.1f} "
+        "frame {}: face ({:.2f} {:.2f} {:.2f}) {}, skin{} (Cr, Cb) ({:.1f} {:.1f}) sd ({:.1f} "
         "{:.1f}) at luma {:.0f}, per luma ({:.2f} {:.2f})",
         input.frame, p_face.x(), p_face.y(), p_face.z(), guessed ? "upper-most" : "cascade",
-        m.skin->mean().x(), m.skin->mean().y(), std::sqrt(m.skin->covariance()(0, 0)),
-        std::sqrt(m.skin->covariance()(1, 1)), m.skin->luma_centre(), m.skin->luma_slope().x(),
-        m.skin->luma_slope().y());
+        keep ? " kept" : "", m.skin->mean().x(), m.skin->mean().y(),
+        std::sqrt(m.skin->covariance()(0, 0)), std::sqrt(m.skin->covariance()(1, 1)),
+        m.skin->luma_centre(), m.skin->luma_slope().x(), m.skin->luma_slope().y());
     if (!m.parts[kHead].tracked) {
       init_part(kHead, p_face, measured);
       m.face_velocity_mps.setZero();

@@ -208,6 +208,12 @@ struct HandRedetectionOptions {
   /// person while the face is hidden (0.46 m nearer than the head on a rendered take); a face
   /// lies about 0.1 m in front of the trunk. Metres; <= 0 = off. A cascade face is not checked.
   double fallback_face_front_m = 0.25;
+  /// A guessed face (the N = 0 rule) does not refit a skin model fitted on a cascade face: the
+  /// guessed box is the top of the person's region, whose hair and background pulled the model
+  /// of a dark face from luma 32 to 87 on a rendered take (docs/tracking.md, "A guessed face
+  /// keeps the cascade's skin model"). The first model may still come from a guess, and a guess
+  /// refits a model that came from a guess. false: every face refits.
+  bool fallback_keeps_cascade_skin = true;
   /// Which side of the body a blob is on, for a hand without memory: along the person's
   /// left-right axis. It is the paper's rule (image right of the face = the person's left, for a
   /// person facing the camera) unless the face moves across the view faster than

@@ -237,6 +237,7 @@ std::span<const Field<HandRedetectionOptions>> FieldsOf(const HandRedetectionOpt
       POINTING_FIELD(S, person_gate_growth_m),
       POINTING_FIELD(S, fallback_min_skin_share),
       POINTING_FIELD(S, fallback_face_front_m),
+      POINTING_FIELD(S, fallback_keeps_cascade_skin),
       POINTING_FIELD(S, walking_speed_mps),
       POINTING_FIELD(S, heading_smoothing_s),
   };

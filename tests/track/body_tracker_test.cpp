@@ -459,6 +459,51 @@ TEST_F(BodyTrackerTest, AGuessedFaceOnHandsRaisedInFrontOfTheFaceIsDropped) {
   }
 }
 
+// From frame 10 the face is turned upside down (the cascade no longer finds it) and its chroma
+// moved by (+14, -10) (Cr, Cb): the tracked face is lost and Algorithm 1's guess finds it
+// again. With RedetectionOptions::fallback_keeps_cascade_skin the guess leaves the skin model
+// of the cascade face as it was; with false it refits it (the guard of the test).
+TEST_F(BodyTrackerTest, AGuessedFaceKeepsTheCascadeFacesSkinModel) {
+  const detect::StereoCamera camera = Camera640();
+  for (const bool keep : {true, false}) {
+    BodyTrackerOptions options;
+    options.redetection.fallback_keeps_cascade_skin = keep;
+    BodyTracker tracker(camera, options);
+    Eigen::Vector2d cascade_mean = Eigen::Vector2d::Zero();
+    for (int i = 0; i < 30; ++i) {
+      auto frame = MakeFrame(camera, photo_, Resting(), i + 1);
+      if (i >= 10) {
+        const Eigen::Vector2d uv = camera.Project(frame.truth.head);
+        const cv::Rect face_l(static_cast<int>(uv.x()) - 60, static_cast<int>(uv.y()) - 70, 120,
+                              140);
+        const int d = static_cast<int>(std::lround(camera.DisparityPx(frame.truth.head.z())));
+        for (auto [image, box] :
+             {std::pair{&frame.left, face_l}, std::pair{&frame.right, face_l - cv::Point(d, 0)}}) {
+          cv::Mat roi = (*image)(box), ycrcb;
+          cv::flip(roi.clone(), roi, 0);
+          cv::cvtColor(roi, ycrcb, cv::COLOR_BGR2YCrCb);
+          cv::add(ycrcb, cv::Scalar(0, 14, 0), ycrcb);
+          cv::subtract(ycrcb, cv::Scalar(0, 0, 10), ycrcb);
+          cv::cvtColor(ycrcb, roi, cv::COLOR_YCrCb2BGR);
+        }
+      }
+      tracker.Process(Input(frame, i));
+      if (i == 9) {
+        ASSERT_TRUE(tracker.skin_model().has_value());
+        ASSERT_EQ(tracker.summary().face_viola_jones, 1);
+        cascade_mean = tracker.skin_model()->mean();
+      }
+    }
+    ASSERT_GE(tracker.summary().face_fallback, 1) << "the scene no longer makes a guessed face";
+    const double moved = (tracker.skin_model()->mean() - cascade_mean).norm();
+    if (keep) {
+      EXPECT_EQ(moved, 0.0);
+    } else {
+      EXPECT_GT(moved, 5.0) << "the guessed face no longer refits the model";
+    }
+  }
+}
+
 TEST_F(BodyTrackerTest, RecoversAfterAHandLeavesTheView) {
   BodyTracker tracker(Camera640());
   int returned_at = -1, recovered_at = -1;
