@@ -210,7 +210,7 @@ struct HandRedetectionOptions {
   double fallback_face_front_m = 0.25;
   /// A guessed face (the N = 0 rule) does not refit a skin model fitted on a cascade face: the
   /// guessed box is the top of the person's region, whose hair and background pulled the model
-  /// of a dark face from luma 32 to 87 on a rendered take (docs/tracking.md, "A guessed face
+  /// of a dark face from luma 34 to 87 on a rendered take (docs/tracking.md, "A guessed face
   /// keeps the cascade's skin model"). The first model may still come from a guess, and a guess
   /// refits a model that came from a guess. false: every face refits.
   bool fallback_keeps_cascade_skin = true;
