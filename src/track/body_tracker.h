@@ -209,7 +209,7 @@ struct HandRedetectionOptions {
   /// lies about 0.1 m in front of the trunk. Metres; <= 0 = off. A cascade face is not checked.
   double fallback_face_front_m = 0.25;
   /// A guessed face (the N = 0 rule) does not refit a skin model fitted on a cascade face: the
-  /// guessed box is the top of the person's region, whose hair and background pulled the model
+  /// guessed box is the top of the person's region, whose wall beside the head pulled the model
   /// of a dark face from luma 34 to 87 on a rendered take (docs/tracking.md, "A guessed face
   /// keeps the cascade's skin model"). The first model may still come from a guess, and a guess
   /// refits a model that came from a guess. false: every face refits.

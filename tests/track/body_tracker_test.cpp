@@ -407,7 +407,7 @@ TEST_F(BodyTrackerTest, AHandFoundAgainAfterTheFaceWasLostIsNotAStillHand) {
 
 // Hands raised in front of the face hide it from the cascade: Algorithm 1's guess (the
 // upper-most part of the person) then lies on the hands, nearer the camera than the person.
-// With RedetectionOptions::fallback_face_front_m that guess is dropped and the head is never
+// With HandRedetectionOptions::fallback_face_front_m that guess is dropped and the head is never
 // reported on the hands; with 0 the test's scene does put it there (the guard of the test).
 TEST_F(BodyTrackerTest, AGuessedFaceOnHandsRaisedInFrontOfTheFaceIsDropped) {
   const detect::StereoCamera camera = Camera640();
@@ -461,7 +461,7 @@ TEST_F(BodyTrackerTest, AGuessedFaceOnHandsRaisedInFrontOfTheFaceIsDropped) {
 
 // From frame 10 the face is turned upside down (the cascade no longer finds it) and its chroma
 // moved by (+14, -10) (Cr, Cb): the tracked face is lost and Algorithm 1's guess finds it
-// again. With RedetectionOptions::fallback_keeps_cascade_skin the guess leaves the skin model
+// again. With HandRedetectionOptions::fallback_keeps_cascade_skin the guess leaves the skin model
 // of the cascade face as it was; with false it refits it (the guard of the test).
 TEST_F(BodyTrackerTest, AGuessedFaceKeepsTheCascadeFacesSkinModel) {
   const detect::StereoCamera camera = Camera640();
