@@ -974,6 +974,19 @@ BodyState BodyTracker::Process(const FrameInput& input) {
     }
   }
 
+  // Both side rules below read the face and the person's left of this frame.
+  const auto& ro = options_.redetection;
+  const Eigen::Vector3d face = m.parts[kHead].estimate;
+  const Eigen::Vector3d person_left =
+      m.parts[kHead].tracked
+          ? PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera)
+          : Eigen::Vector3d::Zero();
+  // Everything kept per hand changes sides with the tracks.
+  const auto swap_hands = [&] {
+    std::swap(m.parts[kLeft], m.parts[kRight]);
+    std::swap(m.hand_raised[0], m.hand_raised[1]);
+    ++summary_.identity_swaps;
+  };
   // Ambiguous hands are told apart again by the paper's side rule once it cannot be wrong: each
   // tracked hand rests (not front_of_face_m or more in front of the face, where crossed or
   // raised hands are) clearly on one side, the two on different sides; or one so while the
@@ -982,10 +995,6 @@ BodyState BodyTracker::Process(const FrameInput& input) {
   // front of the face at least ambiguity_distance_m from it (a hand pointing across the body
   // beside one hanging still).
   if (m.hands_ambiguous && m.parts[kHead].tracked) {
-    const auto& ro = options_.redetection;
-    const Eigen::Vector3d& face = m.parts[kHead].estimate;
-    const Eigen::Vector3d person_left =
-        PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
     const auto raised_apart = [&](int raised, int resting) {
       const Part& a = m.parts[raised];
       const Part& b = m.parts[resting];
@@ -1013,30 +1022,21 @@ BodyState BodyTracker::Process(const FrameInput& input) {
         (l > 0 && raised_apart(kRight, kLeft)) || (r < 0 && raised_apart(kLeft, kRight));
     if (by_sides || by_still_hand) {
       const bool swap = by_sides && (l < 0 || r > 0);
-      if (swap) {
-        std::swap(m.parts[kLeft], m.parts[kRight]);
-        ++summary_.identity_swaps;
-      }
+      if (swap) swap_hands();
       spdlog::debug("frame {}: hands told apart again{}{}", input.frame,
                     by_sides ? "" : " by the still hand", swap ? " (swapped)" : "");
       m.hands_ambiguous = false;
     }
   }
   // Hands resting on the wrong sides (HandRedetectionOptions::wrong_side_frames).
-  if (options_.redetection.wrong_side_frames > 0 && !m.hands_ambiguous && m.parts[kHead].tracked) {
-    const auto& ro = options_.redetection;
-    const Eigen::Vector3d& face = m.parts[kHead].estimate;
-    const Eigen::Vector3d person_left =
-        PersonLeft(face, m.face_velocity_mps, ro, options_.hands.person_faces_camera);
+  if (ro.wrong_side_frames > 0 && !m.hands_ambiguous && m.parts[kHead].tracked) {
     const int l = RestSide(m.parts[kLeft], face, person_left, ro);
     const int r = RestSide(m.parts[kRight], face, person_left, ro);
     const bool wrong = (l < 0 && (r > 0 || Forgotten(m.parts[kRight], ro))) ||
                        (r > 0 && Forgotten(m.parts[kLeft], ro));
     m.wrong_side_frames = wrong ? m.wrong_side_frames + 1 : 0;
     if (m.wrong_side_frames >= ro.wrong_side_frames) {
-      std::swap(m.parts[kLeft], m.parts[kRight]);
-      std::swap(m.hand_raised[0], m.hand_raised[1]);
-      ++summary_.identity_swaps;
+      swap_hands();
       m.wrong_side_frames = 0;
       spdlog::debug("frame {}: hands rest on the wrong sides (swapped)", input.frame);
     }
