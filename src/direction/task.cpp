@@ -221,6 +221,12 @@ void ResolveTask(const Ray& ray, const dataset::Scene& scene, const TaskOptions&
   out.direction_camera = ray.direction;
   out.floor_point_camera =
       IntersectPlane(ray, scene.floor_point, scene.floor_normal, options.max_floor_distance_m);
+  out.floor_reach_m = 0.0;
+  if (out.floor_point_camera) {
+    const Eigen::Vector3d n = scene.floor_normal.normalized();
+    const Eigen::Vector3d d = *out.floor_point_camera - ray.origin;
+    out.floor_reach_m = (d - d.dot(n) * n).norm();
+  }
 
   std::optional<CursorHit> cursor;
   for (const SceneObject& object : scene.objects) {

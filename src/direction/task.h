@@ -65,6 +65,9 @@ struct TaskResolution {
   /// kRobotGuidance); nullopt when it does not within max_floor_distance_m: then
   /// `direction_camera` is the guidance.
   std::optional<Eigen::Vector3d> floor_point_camera;
+  /// Distance from the ray's origin to floor_point_camera along the floor plane (how far from
+  /// the person the floor point lies), metres; 0 without a floor point.
+  double floor_reach_m = 0.0;
   Eigen::Vector3d direction_camera = Eigen::Vector3d::UnitZ();  ///< the ray's unit direction
 
   const TargetCandidate* target() const {

@@ -47,7 +47,8 @@ std::span<const YamlField<EventGeneratorOptions>> FieldsOf(const EventGeneratorO
   using S = EventGeneratorOptions;
   static const YamlField<S> fields[] = {
       POINTING_YAML_FIELD(S, stable_s), POINTING_YAML_FIELD(S, stable_frames),
-      POINTING_YAML_FIELD(S, cursor_in_move_to), POINTING_YAML_FIELD(S, decide_after_cursor)};
+      POINTING_YAML_FIELD(S, cursor_in_move_to), POINTING_YAML_FIELD(S, decide_after_cursor),
+      POINTING_YAML_FIELD(S, min_guidance_reach_m)};
   return fields;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <variant>
 
 #include "common/stats.h"
 #include "direction/task.h"
@@ -96,6 +97,8 @@ nlohmann::json EvaluationReport::ToJson() const {
                    {"selection_correct_rate", Rate(g.selection_correct, g.selection_gestures)},
                    {"selection_wrong", g.selection_wrong},
                    {"spurious_selections", g.spurious_selections},
+                   {"selections_outside_gestures", g.selections_outside_gestures},
+                   {"spurious_guidance", g.spurious_guidance},
                    {"guidance_gestures", g.guidance_gestures},
                    {"guidance_ok_rate", Rate(g.guidance_ok, g.guidance_gestures)},
                    {"guidance_error_m", SampleJson(g.guidance_error_m)},
@@ -202,6 +205,19 @@ bool EvaluateTake(const dataset::Take& take, const dataset::Scene& scene,
       ++g.cursor_gestures;
       g.cursor_ok += cursor;
     }
+  }
+  for (const auto& e : events) {
+    const bool selection = std::holds_alternative<TargetSelectedEvent>(e.body);
+    const bool guidance = std::holds_alternative<GuidanceEvent>(e.body);
+    if (!selection && !guidance) continue;
+    bool in_any = false, in_guidance = false;
+    for (const auto& lg : gestures) {
+      if (!in_gesture(e, lg)) continue;
+      in_any = true;
+      in_guidance = in_guidance || lg.task == Task::kRobotGuidance;
+    }
+    g.selections_outside_gestures += selection && !in_any;
+    g.spurious_guidance += guidance && !in_guidance;
   }
   ++report.takes;
   return true;

@@ -12,7 +12,8 @@
 //   direction_error_deg    angle between the ray and the line from its origin to the target point
 // Gesture level (the recognizer's events, per labelled gesture = a run of move_to/point_to):
 //   a target_selected naming the labelled target; a guidance within `guidance_ok_m` of the
-//   labelled floor point; cursor events on the labelled screen.
+//   labelled floor point; cursor events on the labelled screen. Events outside the gestures of
+//   their task are counted too (spurious selections and guidance).
 #pragma once
 
 #include <functional>
@@ -57,6 +58,12 @@ struct GestureScores {
   std::int64_t cursor_gestures = 0;
   std::int64_t cursor_ok = 0;            ///< at least one cursor event on the labelled screen
   std::int64_t spurious_selections = 0;  ///< target_selected outside target-selection gestures
+  /// target_selected events outside every labelled gesture (not in spurious_selections, which
+  /// counts labelled gestures of another task).
+  std::int64_t selections_outside_gestures = 0;
+  /// guidance events outside robot-guidance gestures (in a gesture of another task or in none):
+  /// each one would send the robot somewhere nobody pointed.
+  std::int64_t spurious_guidance = 0;
 };
 
 struct EvaluationOptions {

@@ -99,6 +99,8 @@ bool EventGeneratorOptions::IsValid(std::string* why) const {
   };
   if (!(stable_s >= 0.0 && std::isfinite(stable_s))) return fail("stable_s must be >= 0");
   if (stable_frames < 1) return fail("stable_frames must be >= 1");
+  if (!(min_guidance_reach_m >= 0.0 && std::isfinite(min_guidance_reach_m)))
+    return fail("min_guidance_reach_m must be >= 0");
   return true;
 }
 
@@ -158,8 +160,11 @@ void EventGenerator::Update(std::int64_t frame, double time_s, Phase phase,
     WindowKind kind = WindowKind::kNone;
     if (resolved) {
       if (task->task == Task::kTargetSelection && task->target()) kind = WindowKind::kTarget;
-      if (task->task == Task::kRobotGuidance)
-        kind = task->floor_point_camera ? WindowKind::kFloor : WindowKind::kDirection;
+      if (task->task == Task::kRobotGuidance && !task->floor_point_camera)
+        kind = WindowKind::kDirection;
+      if (task->task == Task::kRobotGuidance && task->floor_point_camera &&
+          task->floor_reach_m >= options_.min_guidance_reach_m)
+        kind = WindowKind::kFloor;
     }
     const bool same = kind != WindowKind::kNone && kind == window_kind_ &&
                       (kind != WindowKind::kTarget || task->target()->id == window_target_);

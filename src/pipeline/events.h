@@ -87,6 +87,12 @@ struct EventGeneratorOptions {
   /// person moved past the edge; the robot must not drive there). true: each Point_To frame off
   /// the screen is resolved on its own, as the per-frame rule of task resolution.
   bool decide_after_cursor = false;
+  /// A floor point nearer than this to the person (TaskResolution::floor_reach_m, along the floor
+  /// from the ray's origin) is no guidance: the robot cannot be sent onto the person's own feet,
+  /// and a hand hanging at rest aims there. Such a frame breaks the stable window like a frame
+  /// without a ray. Metres (a standing person's footprint, about 0.3 m, plus room for the robot);
+  /// 0 = off. docs/events.md.
+  double min_guidance_reach_m = 0.5;
 
   bool IsValid(std::string* why = nullptr) const;
 };

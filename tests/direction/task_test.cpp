@@ -212,13 +212,28 @@ TEST(ResolveTask, FloorPointLiesOnTheFloorPlane) {
       const Eigen::Vector3d rel = *r.floor_point_camera - ray.origin;
       EXPECT_LT(rel.cross(ray.direction).norm(), 1e-9);
       EXPECT_GT(rel.dot(ray.direction), 0.0);
+      // floor_reach_m: from the origin's foot on the plane to the floor point.
+      const Eigen::Vector3d n = scene.floor_normal.normalized();
+      const Eigen::Vector3d foot = ray.origin - (ray.origin - scene.floor_point).dot(n) * n;
+      EXPECT_NEAR(r.floor_reach_m, (*r.floor_point_camera - foot).norm(), 1e-9);
     } else {
+      EXPECT_EQ(r.floor_reach_m, 0.0);
       // Upwards or beyond the maximum distance.
       const double t = (scene.floor_point - ray.origin).dot(scene.floor_normal) /
                        ray.direction.dot(scene.floor_normal);
       EXPECT_TRUE(!goes_down || t > TaskOptions{}.max_floor_distance_m);
     }
   }
+}
+
+TEST(ResolveTask, FloorReachKnownAnswer) {
+  Scene scene;  // level floor 1.3 m below the camera
+  // From a head 1.6 m above the floor to a floor point 0.3 m right of and 0.4 m nearer the
+  // camera than it: a 3-4-5 triangle on the floor, 0.5 m.
+  const Ray ray = *Ray::Through({0.0, -0.3, 3.0}, {0.3, 1.3, 2.6});
+  const auto r = ResolveTask(ray, scene);
+  ASSERT_TRUE(r.floor_point_camera);
+  EXPECT_NEAR(r.floor_reach_m, 0.5, 1e-12);
 }
 
 TEST(ResolveTask, InvalidOptionsThrow) {

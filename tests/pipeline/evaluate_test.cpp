@@ -82,6 +82,59 @@ TEST(EvaluateTake, WrongTargetIsCounted) {
   EXPECT_DOUBLE_EQ(*report.estimators.at("head_hand").TargetSelectionRate(), 0.0);
 }
 
+// The labels' phases, but Point_To on the first frames, where the labels say non_gesture (a
+// spurious gesture before the labelled one).
+class EarlyPointTo final : public PhaseProvider {
+ public:
+  EarlyPointTo(const std::vector<dataset::LabelRow>& labels, std::int64_t until)
+      : labels_(labels), until_(until) {}
+  std::string_view name() const override { return "early"; }
+  PhaseEstimate Step(const dataset::TrackRow& row) override {
+    PhaseEstimate e = labels_.Step(row);
+    if (row.frame < until_) {
+      e.phase = Phase::kPointTo;
+      e.pointing_hand = Hand::kRight;
+    }
+    return e;
+  }
+
+ private:
+  LabelPhaseProvider labels_;
+  std::int64_t until_;
+};
+
+TEST(EvaluateTake, GuidanceAndSelectionsOutsideTheirGesturesAreSpurious) {
+  const auto scene = ExampleScene();
+  const auto take = ToTake(Take({-2.2, -0.5, 2.0}, Task::kTargetSelection, "picture_frame"), "s");
+  const auto early = [](std::int64_t until) -> ProviderFactory {
+    return [until](const dataset::Take& t, const dataset::Scene&) {
+      return std::make_unique<EarlyPointTo>(*t.labels, until);
+    };
+  };
+  // Frames 0-4, the hand hanging: a guidance onto the floor, unless it is the person's feet.
+  EvaluationOptions off;
+  off.recognizer.events.min_guidance_reach_m = 0.0;
+  EvaluationReport a;
+  ASSERT_TRUE(EvaluateTake(take, scene, early(5), off, a));
+  EXPECT_EQ(a.gestures.spurious_guidance, 1);
+  EXPECT_EQ(a.gestures.selections_outside_gestures, 0);
+  EXPECT_EQ(a.ToJson()["gestures"]["spurious_guidance"].get<int>(), 1);
+  EvaluationReport b;
+  ASSERT_TRUE(EvaluateTake(take, scene, early(5), {}, b));
+  EXPECT_EQ(b.gestures.spurious_guidance, 0) << "the hanging hand's floor point is near the feet";
+  EXPECT_EQ(b.gestures.selection_correct, 1);
+  // The hand already aimed at the picture frame on frames 0-9 (labelled non_gesture) and Point_To
+  // there: the selection comes before the labelled gesture (frame 10), in no gesture; the
+  // labelled gesture continues the same one and selects nothing more.
+  auto aimed = take;
+  for (int i = 0; i < 10; ++i) aimed.tracks[i].right_hand = aimed.tracks[20].right_hand;
+  EvaluationReport c;
+  ASSERT_TRUE(EvaluateTake(aimed, scene, early(10), {}, c));
+  EXPECT_EQ(c.gestures.selections_outside_gestures, 1);
+  EXPECT_EQ(c.gestures.selection_correct, 0);
+  EXPECT_EQ(c.gestures.spurious_guidance, 0);
+}
+
 TEST(EvaluateTake, UnlabelledTakeIsSkipped) {
   EvaluationReport report;
   dataset::Take t = ToTake(Take({0, 1.3, 1}, Task::kRobotGuidance, ""), "u");

@@ -156,6 +156,30 @@ TEST(EventGenerator, GuidanceOncePerGestureWithMeanFloorPoint) {
   EXPECT_LT(d.direction_camera.y(), 0.0);
 }
 
+TEST(EventGenerator, NoGuidanceOntoThePersonsOwnFeet) {
+  const auto scene = TestScene();
+  // A hand hanging beside the body: its ray meets the floor 0.3 m from the head's foot.
+  const Eigen::Vector3d feet(0.5, 1.3, 3.0);
+  ASSERT_NEAR(Frame(0, Phase::kPointTo, feet, scene).task->floor_reach_m, 0.3, 1e-9);
+  std::int64_t n = 0;
+  EventGenerator g;
+  EXPECT_TRUE(OfType(Feed(g, Gesture(n, feet, scene)), "guidance").empty());
+  // The same gesture guides with the rule off, and a floor point past the bar guides with it on.
+  EventGeneratorOptions off;
+  off.min_guidance_reach_m = 0.0;
+  EventGenerator g_off(off);
+  EXPECT_EQ(OfType(Feed(g_off, Gesture(n, feet, scene)), "guidance").size(), 1u);
+  const Eigen::Vector3d ahead(0.2, 1.3, 2.4);  // 0.6 m in front of the head's foot
+  EventGenerator g2;
+  EXPECT_EQ(OfType(Feed(g2, Gesture(n, ahead, scene)), "guidance").size(), 1u);
+  // A frame aimed at the feet breaks the stable window like a frame without a ray.
+  EventGenerator g3;
+  std::vector<FrameState> frames;
+  for (int i = 0; i < 12; ++i)
+    frames.push_back(Frame(n++, Phase::kPointTo, i % 2 ? feet : ahead, scene));
+  EXPECT_TRUE(OfType(Feed(g3, frames), "guidance").empty());
+}
+
 TEST(EventGenerator, CursorEveryFrameOnAScreenInMoveToAndPointTo) {
   const auto scene = TestScene();
   EventGenerator g;
@@ -227,6 +251,9 @@ TEST(EventGenerator, MissingRayBreaksTheWindow) {
 TEST(EventGenerator, BadInputThrows) {
   EventGeneratorOptions o;
   o.stable_frames = 0;
+  EXPECT_THROW(EventGenerator{o}, std::invalid_argument);
+  o = {};
+  o.min_guidance_reach_m = -0.1;
   EXPECT_THROW(EventGenerator{o}, std::invalid_argument);
   EventGenerator g;
   FrameState a;

@@ -6,7 +6,9 @@
 Each OUT_DIR holds one run's frames.json (frame scores, all estimators) and gestures_<E>.json
 (gesture scores of estimator E), as pointing-recognize --evaluate writes them. With one OUT_DIR
 the figures are that run's; with several (one per tracker seed) each figure is the mean over the
-runs followed by its range [min-max], and counts of wrong and spurious selections are summed.
+runs followed by its range [min-max], and counts of wrong and spurious selections and of spurious
+events are summed. The last column counts events no labelled gesture of their task explains:
+guidance events outside robot-guidance gestures, and target_selected events outside every gesture.
 When every OUT_DIR also holds the robot's <subject>/<take>/events.jsonl, a last line scores its
 `phase` events against labels.csv (phase_events.py).
 """
@@ -48,12 +50,13 @@ def main(argv):
     spread = len(runs) > 1
     first = runs[0][0]
     print(f"{first['takes']} takes, {first['frames']} frames, phases from the {first['provider']}"
-          + (f", mean [range] over {len(runs)} tracker seeds (wrong and spurious selections summed)"
+          + (f", mean [range] over {len(runs)} tracker seeds (wrong and spurious selections and spurious events summed)"
              if spread else "") + "\n")
     print("| estimator | TSR (frames) | guidance error, m (mean / median, n) | cursor error, cm (mean, n) "
           "| direction error large / small, deg | selections right / wrong / spurious (gestures) "
-          "| guidance <= 0.5 m (gestures) | cursor on the screen (gestures) |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| guidance <= 0.5 m (gestures) | cursor on the screen (gestures) "
+          "| spurious guidance / selections outside gestures (events) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name in names:
         s = [r[0]["estimators"][name] for r in runs]
         g = [r[1][name] for r in runs]
@@ -73,7 +76,9 @@ def main(argv):
               f"| {c([x['selection_correct_rate'] for x in g], '{:.2f}')} of {g[0]['selection_gestures']} / "
               f"{sum(x['selection_wrong'] for x in g)} / {sum(x['spurious_selections'] for x in g)} "
               f"| {c([x['guidance_ok_rate'] for x in g], '{:.2f}')} of {g[0]['guidance_gestures']} "
-              f"| {c([x['cursor_ok_rate'] for x in g], '{:.2f}')} of {g[0]['cursor_gestures']} |")
+              f"| {c([x['cursor_ok_rate'] for x in g], '{:.2f}')} of {g[0]['cursor_gestures']} "
+              f"| {sum(x.get('spurious_guidance', 0) for x in g)} / "
+              f"{sum(x.get('selections_outside_gestures', 0) for x in g)} |")
     if all(glob.glob(os.path.join(o, "*", "*", "events.jsonl")) for o in outs):
         try:
             p = [phase_events.summary(o) for o in outs]
