@@ -18,7 +18,8 @@ namespace {
 std::span<const YamlField<RecognizerOptions>> FieldsOf(const RecognizerOptions&) {
   using S = RecognizerOptions;
   static const YamlField<S> fields[] = {POINTING_YAML_FIELD(S, estimator),
-                                        POINTING_YAML_FIELD(S, fallback_estimator)};
+                                        POINTING_YAML_FIELD(S, fallback_estimator),
+                                        POINTING_YAML_FIELD(S, min_point_to_arm_deg)};
   return fields;
 }
 

@@ -1,5 +1,6 @@
 #include "pipeline/recognizer.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "common/check.h"
@@ -42,15 +43,18 @@ bool RecognizerOptions::IsValid(std::string* why) const {
   if (!estimators.IsValid(&sub)) return fail("estimators: " + sub);
   if (!task.IsValid(&sub)) return fail("task: " + sub);
   if (!events.IsValid(&sub)) return fail("events: " + sub);
+  if (!(min_point_to_arm_deg >= 0.0 && min_point_to_arm_deg < 180.0))
+    return fail("min_point_to_arm_deg must be in [0, 180)");
   return true;
 }
 
 std::string RecognizerSummary::BriefReport() const {
   std::ostringstream s;
   s << frames << " frames, " << frames_with_ray << " with a ray (" << fallback_frames
-    << " from the fallback), " << events.gestures << " gestures; events: " << events.phase
-    << " phase, " << events.target_selected << " target_selected, " << events.guidance
-    << " guidance, " << events.cursor << " cursor";
+    << " from the fallback), " << hanging_point_to_frames
+    << " Point_To frames with both hands hanging taken as Non_Gesture, " << events.gestures
+    << " gestures; events: " << events.phase << " phase, " << events.target_selected
+    << " target_selected, " << events.guidance << " guidance, " << events.cursor << " cursor";
   return s.str();
 }
 
@@ -96,6 +100,28 @@ direction::DirectionInput MakeDirectionInput(const dataset::TrackRow& row,
   return in;
 }
 
+namespace {
+
+// Whether both hands lie within `max_deg` of straight down from their shoulders (gravity:
+// in.down_camera, else the camera's +y); nullopt unless both hands and shoulders are known (a hand
+// out of sight may be the one that points).
+std::optional<bool> EveryHandHangs(const direction::DirectionInput& in, double max_deg,
+                                   const direction::EstimatorOptions& options) {
+  const Eigen::Vector3d down = in.down_camera.value_or(Eigen::Vector3d::UnitY()).normalized();
+  const double cos_max = std::cos(max_deg * M_PI / 180.0);
+  bool hang = true;
+  for (const dataset::Hand side : {dataset::Hand::kLeft, dataset::Hand::kRight}) {
+    const auto& hand = side == dataset::Hand::kLeft ? in.parts.left_hand : in.parts.right_hand;
+    const auto shoulder = direction::ShoulderOf(in.parts, side, options);
+    if (!hand || !shoulder) return std::nullopt;
+    const Eigen::Vector3d arm = *hand - *shoulder;
+    hang = hang && arm.norm() > 1e-6 && arm.normalized().dot(down) >= cos_max;
+  }
+  return hang;
+}
+
+}  // namespace
+
 const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row) {
   POINTING_CHECK(provider_ != nullptr, "Recognizer::Process(row): no phase provider");
   return Process(row, provider_->Step(row));
@@ -110,6 +136,17 @@ const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
   const direction::DirectionInput in =
       MakeDirectionInput(row, estimate, options_.estimators, &scene_);
   out.pointing_hand = in.pointing_hand;
+  // A frame without both hands keeps the decision of the Point_To frame before it.
+  if (out.estimate.phase != dataset::Phase::kPointTo || !(options_.min_point_to_arm_deg > 0.0)) {
+    hanging_ = false;
+  } else if (const auto hangs =
+                 EveryHandHangs(in, options_.min_point_to_arm_deg, options_.estimators)) {
+    hanging_ = *hangs;
+  }
+  if (hanging_) {
+    out.estimate.phase = dataset::Phase::kNonGesture;
+    ++summary_.hanging_point_to_frames;
+  }
 
   out.estimator_used.clear();
   out.ray_camera = estimator_->Estimate(in);

@@ -78,6 +78,16 @@ struct RecognizerOptions {
   std::string estimator = "hmm_posterior";
   /// Used on frames where `estimator` has no ray (e.g. no mapped hand yet); empty: none.
   std::string fallback_estimator = "head_hand";
+  /// A Point_To while both hands are reported hanging within this angle of straight down (each
+  /// shoulder -> hand against gravity) is reported as Non_Gesture: a hanging arm points nowhere,
+  /// and the tracker's hanging hands, placed up to about 0.1 m low, can look like an arm extended
+  /// downwards to the cascade. A large gesture's arm lies near the eye-target line, which for a
+  /// floor point 0.6 m from a standing adult's feet is about 20 deg from vertical, nearer than
+  /// events.min_guidance_reach_m allows to guide. Degrees; 0 = off. A frame without both hands
+  /// (one out of sight may be pointing) keeps the decision of the Point_To frame before it (the
+  /// cascade's phase at a Point_To's start).
+  /// docs/events.md.
+  double min_point_to_arm_deg = 20.0;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;
   EventGeneratorOptions events;
@@ -109,6 +119,8 @@ struct RecognizerSummary {
   std::int64_t frames = 0;
   std::int64_t frames_with_ray = 0;
   std::int64_t fallback_frames = 0;  ///< rays from fallback_estimator
+  /// Point_To frames reported as Non_Gesture because both hands hung (min_point_to_arm_deg).
+  std::int64_t hanging_point_to_frames = 0;
   EventCounts events;
   std::string BriefReport() const;
 };
@@ -144,6 +156,9 @@ class Recognizer {
   RecognizerSummary summary_;
   RecognizedFrame frame_;  // the last result; its vectors keep their capacity
   std::optional<direction::TaskResolution> spare_task_;  // frame_.task's storage on rayless frames
+  // This Point_To run is reported as Non_Gesture: its last frame with both hands had both
+  // hanging (RecognizerOptions::min_point_to_arm_deg).
+  bool hanging_ = false;
 };
 
 }  // namespace pointing::pipeline

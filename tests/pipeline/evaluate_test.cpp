@@ -111,18 +111,25 @@ TEST(EvaluateTake, GuidanceAndSelectionsOutsideTheirGesturesAreSpurious) {
       return std::make_unique<EarlyPointTo>(*t.labels, until);
     };
   };
-  // Frames 0-4, the hand hanging: a guidance onto the floor, unless it is the person's feet.
+  // Frames 0-4, both hands hanging: a guidance onto the floor, unless it is the person's feet
+  // (events.min_guidance_reach_m) or the Point_To is taken for none (min_point_to_arm_deg).
   EvaluationOptions off;
   off.recognizer.events.min_guidance_reach_m = 0.0;
+  off.recognizer.min_point_to_arm_deg = 0.0;
   EvaluationReport a;
   ASSERT_TRUE(EvaluateTake(take, scene, early(5), off, a));
   EXPECT_EQ(a.gestures.spurious_guidance, 1);
   EXPECT_EQ(a.gestures.selections_outside_gestures, 0);
   EXPECT_EQ(a.ToJson()["gestures"]["spurious_guidance"].get<int>(), 1);
-  EvaluationReport b;
-  ASSERT_TRUE(EvaluateTake(take, scene, early(5), {}, b));
-  EXPECT_EQ(b.gestures.spurious_guidance, 0) << "the hanging hand's floor point is near the feet";
-  EXPECT_EQ(b.gestures.selection_correct, 1);
+  for (const bool feet : {true, false}) {
+    EvaluationOptions one = off;
+    if (feet) one.recognizer.events = EventGeneratorOptions{};
+    if (!feet) one.recognizer.min_point_to_arm_deg = RecognizerOptions{}.min_point_to_arm_deg;
+    EvaluationReport b;
+    ASSERT_TRUE(EvaluateTake(take, scene, early(5), one, b));
+    EXPECT_EQ(b.gestures.spurious_guidance, 0) << feet;
+    EXPECT_EQ(b.gestures.selection_correct, 1) << feet;
+  }
   // The hand already aimed at the picture frame on frames 0-9 (labelled non_gesture) and Point_To
   // there: the selection comes before the labelled gesture (frame 10), in no gesture; the
   // labelled gesture continues the same one and selects nothing more.

@@ -227,9 +227,46 @@ TEST(RecognizerSummary, BriefReportNamesTheCounts) {
   RecognizerSummary s;
   s.frames = 12;
   s.events.cursor = 3;
+  s.hanging_point_to_frames = 5;
   const std::string r = s.BriefReport();
   EXPECT_NE(r.find("12 frames"), std::string::npos);
   EXPECT_NE(r.find("3 cursor"), std::string::npos);
+  EXPECT_NE(r.find("5 Point_To frames with both hands hanging"), std::string::npos);
+}
+
+int PointToEvents(const std::vector<Event>& events) {
+  int n = 0;
+  for (const auto& e : events)
+    if (const auto* p = std::get_if<PhaseEvent>(&e.body)) n += p->phase == Phase::kPointTo;
+  return n;
+}
+
+TEST(Recognizer, APointToWithBothHandsHangingIsNonGesture) {
+  const auto pointing = Take({-2.2, -0.5, 2.0}, Task::kTargetSelection, "picture_frame");
+  // The same labels with the right hand left hanging (the left one hangs throughout).
+  auto hanging = pointing;
+  for (auto& row : hanging.tracks) row.right_hand = hanging.tracks.front().right_hand;
+  // A Point_To frame without both hands keeps the decision of the frame before it.
+  hanging.tracks[20].right_hand.reset();
+  RecognizerSummary summary;
+  EXPECT_EQ(PointToEvents(RunTake(hanging, {}, &summary)), 0);
+  EXPECT_EQ(summary.hanging_point_to_frames, 10);  // the labels' 10 Point_To frames
+  RecognizerOptions off;
+  off.min_point_to_arm_deg = 0.0;
+  EXPECT_EQ(PointToEvents(RunTake(hanging, off, &summary)), 1);
+  EXPECT_EQ(summary.hanging_point_to_frames, 0);
+  // Without the left hand from the start the right one may be hanging while the left points.
+  auto one_hand = hanging;
+  for (auto& row : one_hand.tracks) row.left_hand.reset();
+  EXPECT_EQ(PointToEvents(RunTake(one_hand, {}, &summary)), 1);
+  EXPECT_EQ(summary.hanging_point_to_frames, 0);
+  // A raised hand keeps the Point_To and its selection.
+  const auto events = RunTake(pointing, {}, &summary);
+  EXPECT_EQ(PointToEvents(events), 1);
+  EXPECT_EQ(summary.hanging_point_to_frames, 0);
+  EXPECT_EQ(summary.events.target_selected, 1);
+  off.min_point_to_arm_deg = 180.0;
+  EXPECT_THROW(Recognizer(ExampleScene(), nullptr, off), std::invalid_argument);
 }
 
 }  // namespace
