@@ -105,8 +105,8 @@ namespace {
 // Whether both hands lie within `max_deg` of straight down from their shoulders (gravity:
 // in.down_camera, else the camera's +y); nullopt unless both hands and shoulders are known (a hand
 // out of sight may be the one that points).
-std::optional<bool> EveryHandHangs(const direction::DirectionInput& in, double max_deg,
-                                   const direction::EstimatorOptions& options) {
+std::optional<bool> BothHandsHang(const direction::DirectionInput& in, double max_deg,
+                                  const direction::EstimatorOptions& options) {
   const Eigen::Vector3d down = in.down_camera.value_or(Eigen::Vector3d::UnitY()).normalized();
   const double cos_max = std::cos(max_deg * M_PI / 180.0);
   bool hang = true;
@@ -140,7 +140,7 @@ const RecognizedFrame& Recognizer::Process(const dataset::TrackRow& row,
   if (out.estimate.phase != dataset::Phase::kPointTo || !(options_.min_point_to_arm_deg > 0.0)) {
     hanging_ = false;
   } else if (const auto hangs =
-                 EveryHandHangs(in, options_.min_point_to_arm_deg, options_.estimators)) {
+                 BothHandsHang(in, options_.min_point_to_arm_deg, options_.estimators)) {
     hanging_ = *hangs;
   }
   if (hanging_) {

@@ -81,12 +81,12 @@ struct RecognizerOptions {
   /// A Point_To while both hands are reported hanging within this angle of straight down (each
   /// shoulder -> hand against gravity) is reported as Non_Gesture: a hanging arm points nowhere,
   /// and the tracker's hanging hands, placed up to about 0.1 m low, can look like an arm extended
-  /// downwards to the cascade. A large gesture's arm lies near the eye-target line, which for a
-  /// floor point 0.6 m from a standing adult's feet is about 20 deg from vertical, nearer than
-  /// events.min_guidance_reach_m allows to guide. Degrees; 0 = off. A frame without both hands
+  /// downwards to the cascade. A large gesture's arm lies near the eye-target line; 20 deg from
+  /// vertical, that line meets the floor about 0.6 m from a standing adult's feet (eyes 1.6 m up),
+  /// just beyond the 0.5 m within which events.min_guidance_reach_m gives no guidance anyway.
+  /// Degrees; 0 = off. A frame without both hands
   /// (one out of sight may be pointing) keeps the decision of the Point_To frame before it (the
-  /// cascade's phase at a Point_To's start).
-  /// docs/events.md.
+  /// cascade's phase at a Point_To's start). docs/events.md.
   double min_point_to_arm_deg = 20.0;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;
@@ -107,6 +107,8 @@ RecognizerOptions OnboardRecognizerOptions();
 struct RecognizedFrame {
   std::int64_t frame = 0;
   double time_s = 0.0;
+  /// The provider's estimate; its phase after RecognizerOptions::min_point_to_arm_deg (the phase
+  /// the events follow).
   PhaseEstimate estimate;
   dataset::Hand pointing_hand = dataset::Hand::kNone;  ///< the hand the ray was built from
   std::optional<direction::Ray> ray_camera;

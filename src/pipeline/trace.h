@@ -6,6 +6,8 @@
 //   frame, time_s, phase, ll_non_gesture, ll_move_to, ll_point_to, pointing_hand, estimator,
 //   origin_x/y/z, direction_x/y/z, task, target, angle_deg, confidence, floor_x/y/z,
 //   screen, u, v, events
+// `phase` is the one the events follow (the provider's after RecognizerOptions::
+// min_point_to_arm_deg); the log-likelihoods are the provider's.
 #pragma once
 
 #include <filesystem>
