@@ -1,6 +1,6 @@
 # End-to-end: the onboard process on the shipped sample, as a user runs it.
 # Label `pending`: the acceptance test of issue 6, which does not pass yet (gesture 2's guidance lies
-# 0.58 m from its labelled floor point, against 0.5 m; docs/direction.md); CI runs
+# 0.68 m from its labelled floor point, against 0.5 m; docs/direction.md); CI runs
 # `ctest -LE pending` until it does.
 # Run it with `ctest -L pending`.
 if(TARGET pointing-robot)
@@ -9,7 +9,8 @@ if(TARGET pointing-robot)
   add_dependencies(e2e_test pointing-robot)
 endif()
 
-# --config / --print-config of the onboard process on the sample (not pending: these pass).
+# --config / --print-config and bad arguments of the onboard process on the sample (not pending:
+# these pass).
 if(TARGET pointing-robot)
   pointing_add_test(e2e_config_test SOURCES robot_config_test.cpp TIMEOUT 600)
   target_compile_definitions(e2e_config_test PRIVATE POINTING_ROBOT_BIN="$<TARGET_FILE:pointing-robot>")

@@ -42,6 +42,14 @@ class RobotConfig : public ::testing::Test {
     return s.str();
   }
 
+  // The same without --frames (for arguments that set it themselves).
+  int RunAll(const std::string& arguments, const fs::path& out) const {
+    const std::string command = std::string(POINTING_ROBOT_BIN) + " " + arguments + " > " +
+                                out.string() + " 2> " + out.string() + ".err";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
   // 160 frames hold the first two gestures and the cursor events of the first (frames 58-70 at
   // seed 1).
   static constexpr int kFrames = 160;
@@ -98,6 +106,25 @@ TEST_F(RobotConfig, BadTrackerKeyExitsWithTwo) {
   EXPECT_NE(why.find("tracker.torso.band_heigth_m"), std::string::npos) << why;
   const fs::path wrong = Write("wrong.yml", "tracker:\n  depth: {block_size: abc}\n");
   EXPECT_EQ(Run("--config " + wrong.string(), Path("out.jsonl")), 2);
+}
+
+// Moved here from the pending e2e_test (twenty-eighth session), so that CI runs it.
+TEST_F(RobotConfig, BadArgumentsExitWithCodeTwo) {
+  const fs::path out = Path("bad.jsonl");
+  EXPECT_EQ(Run("--no-such-option", out), 2);
+  EXPECT_EQ(Run("--source nosuchscheme:/x", out), 2);
+  EXPECT_EQ(Run("--scene /nonexistent/scene.yml", out), 2);
+  EXPECT_EQ(Run("--models /nonexistent_models", out), 2);
+  // Refused before the first frame: no event (before 2026-12-21 --frames -3 ran the whole
+  // sample, and a --tracks path in a missing folder failed only on exit, after the run).
+  EXPECT_EQ(RunAll("--frames -3", out), 2);
+  EXPECT_EQ(Read(out), "");
+  EXPECT_EQ(Run("--tracks /nonexistent_folder/tracks.csv", out), 2);
+  EXPECT_EQ(Read(out), "");
+  const fs::path bad = Write("negative.yml", "events: {min_guidance_reach_m: -1}\n");
+  EXPECT_EQ(Run("--config " + bad.string(), out), 2);
+  EXPECT_NE(Read(Path("bad.jsonl.err")).find("min_guidance_reach_m must be >= 0"),
+            std::string::npos);
 }
 
 }  // namespace

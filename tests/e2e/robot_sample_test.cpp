@@ -127,23 +127,5 @@ TEST(PointingRobot, ShippedSampleGivesTheLabelledTasks) {
   EXPECT_TRUE(saw_selection && saw_guidance && saw_cursor);
 }
 
-TEST(PointingRobot, BadArgumentsExitWithCodeTwo) {
-  int exit_code = -1;
-  RunRobot("--no-such-option", &exit_code);
-  EXPECT_EQ(exit_code, 2);
-  RunRobot("--source nosuchscheme:/x", &exit_code);
-  EXPECT_EQ(exit_code, 2);
-  RunRobot("--scene /nonexistent/scene.yml", &exit_code);
-  EXPECT_EQ(exit_code, 2);
-  RunRobot("--models /nonexistent_models", &exit_code);
-  EXPECT_EQ(exit_code, 2);
-  // Refused before the first frame: no event (before 2026-12-21 --frames -3 ran the whole
-  // sample, and a --tracks path in a missing folder failed only on exit, after the run).
-  EXPECT_TRUE(RunRobot("--frames -3", &exit_code).empty());
-  EXPECT_EQ(exit_code, 2);
-  EXPECT_TRUE(RunRobot("--tracks /nonexistent_folder/tracks.csv", &exit_code).empty());
-  EXPECT_EQ(exit_code, 2);
-}
-
 }  // namespace
 }  // namespace pointing
