@@ -160,11 +160,12 @@ void EventGenerator::Update(std::int64_t frame, double time_s, Phase phase,
     WindowKind kind = WindowKind::kNone;
     if (resolved) {
       if (task->task == Task::kTargetSelection && task->target()) kind = WindowKind::kTarget;
-      if (task->task == Task::kRobotGuidance && !task->floor_point_camera)
-        kind = WindowKind::kDirection;
-      if (task->task == Task::kRobotGuidance && task->floor_point_camera &&
-          task->floor_reach_m >= options_.min_guidance_reach_m)
-        kind = WindowKind::kFloor;
+      if (task->task == Task::kRobotGuidance) {
+        if (!task->floor_point_camera)
+          kind = WindowKind::kDirection;
+        else if (task->floor_reach_m >= options_.min_guidance_reach_m)
+          kind = WindowKind::kFloor;  // nearer: the person's own feet, no guidance
+      }
     }
     const bool same = kind != WindowKind::kNone && kind == window_kind_ &&
                       (kind != WindowKind::kTarget || task->target()->id == window_target_);

@@ -1,6 +1,5 @@
 #include "pipeline/recognizer.h"
 
-#include <cmath>
 #include <sstream>
 
 #include "common/check.h"
@@ -107,15 +106,14 @@ namespace {
 // out of sight may be the one that points).
 std::optional<bool> BothHandsHang(const direction::DirectionInput& in, double max_deg,
                                   const direction::EstimatorOptions& options) {
-  const Eigen::Vector3d down = in.down_camera.value_or(Eigen::Vector3d::UnitY()).normalized();
-  const double cos_max = std::cos(max_deg * M_PI / 180.0);
+  const Eigen::Vector3d down = in.down_camera.value_or(Eigen::Vector3d::UnitY());
   bool hang = true;
   for (const dataset::Hand side : {dataset::Hand::kLeft, dataset::Hand::kRight}) {
     const auto& hand = side == dataset::Hand::kLeft ? in.parts.left_hand : in.parts.right_hand;
     const auto shoulder = direction::ShoulderOf(in.parts, side, options);
     if (!hand || !shoulder) return std::nullopt;
     const Eigen::Vector3d arm = *hand - *shoulder;
-    hang = hang && arm.norm() > 1e-6 && arm.normalized().dot(down) >= cos_max;
+    hang = hang && arm.norm() > 1e-6 && direction::AngleDeg(arm, down) <= max_deg;
   }
   return hang;
 }

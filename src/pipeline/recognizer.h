@@ -84,9 +84,9 @@ struct RecognizerOptions {
   /// downwards to the cascade. A large gesture's arm lies near the eye-target line; 20 deg from
   /// vertical, that line meets the floor about 0.6 m from a standing adult's feet (eyes 1.6 m up),
   /// just beyond the 0.5 m within which events.min_guidance_reach_m gives no guidance anyway.
-  /// Degrees; 0 = off. A frame without both hands
-  /// (one out of sight may be pointing) keeps the decision of the Point_To frame before it (the
-  /// cascade's phase at a Point_To's start). docs/events.md.
+  /// Degrees; 0 = off. A frame without both hands (one out of sight may be pointing) keeps the
+  /// decision of the Point_To frame before it (the cascade's phase at a Point_To's start).
+  /// docs/events.md.
   double min_point_to_arm_deg = 20.0;
   direction::EstimatorOptions estimators;
   direction::TaskOptions task;

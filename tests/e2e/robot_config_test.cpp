@@ -25,14 +25,17 @@ class RobotConfig : public ::testing::Test {
     return dir_.Write(name, text);
   }
 
-  // Runs the robot on the first `kFrames` frames of the sample; stdout to `out`, stderr to
-  // `out` + ".err".
-  int Run(const std::string& arguments, const fs::path& out) const {
-    const std::string command = std::string(POINTING_ROBOT_BIN) + " --frames " +
-                                std::to_string(kFrames) + " " + arguments + " > " + out.string() +
-                                " 2> " + out.string() + ".err";
+  // Runs the robot; stdout to `out`, stderr to `out` + ".err".
+  int RunAll(const std::string& arguments, const fs::path& out) const {
+    const std::string command = std::string(POINTING_ROBOT_BIN) + " " + arguments + " > " +
+                                out.string() + " 2> " + out.string() + ".err";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  // The same on the first `kFrames` frames of the sample.
+  int Run(const std::string& arguments, const fs::path& out) const {
+    return RunAll("--frames " + std::to_string(kFrames) + " " + arguments, out);
   }
 
   static std::string Read(const fs::path& path) {
@@ -40,14 +43,6 @@ class RobotConfig : public ::testing::Test {
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
-  }
-
-  // The same without --frames (for arguments that set it themselves).
-  int RunAll(const std::string& arguments, const fs::path& out) const {
-    const std::string command = std::string(POINTING_ROBOT_BIN) + " " + arguments + " > " +
-                                out.string() + " 2> " + out.string() + ".err";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
   // 160 frames hold the first two gestures and the cursor events of the first (frames 58-70 at
