@@ -917,9 +917,11 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       const double d = options_.redetection.ambiguity_distance_m;
       const Part& l = m.parts[kLeft];
       const Part& r = m.parts[kRight];
-      const auto last = [](const Part& p) -> std::optional<Eigen::Vector3d> {
+      // A hand lost longer than memory_frames ago is nowhere in particular (Forgotten): where it
+      // was last seen says nothing of whether a blob near there is it.
+      const auto last = [&](const Part& p) -> std::optional<Eigen::Vector3d> {
         if (p.tracked) return p.estimate;
-        if (p.has_memory) return p.good_estimate;
+        if (Remembers(p, options_.redetection)) return p.good_estimate;
         return std::nullopt;
       };
       bool near = false;

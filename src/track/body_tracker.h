@@ -155,11 +155,12 @@ struct HandRedetectionOptions {
   double own_side_prior = 0.5;
   double other_side_prior = 0.0;
   double min_side_m = 0.08;
-  /// Crossing hands: a hand lost within this distance of the other (or two tracked hands within
-  /// half of it) may come back as the other one. Both are then not reported until each rests on
-  /// its own side again (at most front_of_face_m in front of the face, min_side_m off its
-  /// vertical line), where the side rule tells them apart (swapping the two tracks if needed);
-  /// metres, <= 0 = off.
+  /// Crossing hands: a hand lost within this distance of the other (tracked, or lost at most
+  /// memory_frames ago; or two tracked hands within half of it) may come back as the other one.
+  /// A hand lost longer ago is nowhere in particular and makes no ambiguity. Both are then not
+  /// reported until each rests on its own side again (at most front_of_face_m in front of the
+  /// face, min_side_m off its vertical line), where the side rule tells them apart (swapping the
+  /// two tracks if needed); metres, <= 0 = off.
   double ambiguity_distance_m = 0.3;
   /// Ambiguous hands are also told apart, without a swap, when one rests on its own side, having
   /// stayed tracked within this distance of where it was when the ambiguity began, and the other

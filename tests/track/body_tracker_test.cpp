@@ -275,6 +275,35 @@ TEST_F(BodyTrackerTest, StillHandOnTheOtherSideSwapsNothing) {
   EXPECT_EQ(wrong, 0);
 }
 
+// The left hand leaves the view for good. Long after its memory is gone (memory_frames, 10) the
+// right hand, resting 0.26 m from where the left was last seen, leaves the view too and comes back
+// raised in front of the face, 0.15 m to the person's right: too near the middle for the side
+// rules to settle an ambiguity. Where a forgotten hand was says nothing of which hand a blob is,
+// so its loss makes no ambiguity and the raised hand is reported as the right one.
+TEST_F(BodyTrackerTest, AHandLostNearAForgottenOneMakesNoAmbiguity) {
+  BodyTracker tracker(Camera640());
+  int reported = 0, wrong = 0;
+  for (int i = 0; i < 70; ++i) {
+    Pose pose = Resting();
+    if (i >= 5) pose.left_hand.reset();
+    const double s = std::clamp((i - 10) / 15.0, 0.0, 1.0);
+    pose.right_hand = Eigen::Vector3d(-0.28 + 0.30 * s, 0.30, 2.35);
+    if (i >= 40) pose.right_hand.reset();
+    if (i >= 50) pose.right_hand = Eigen::Vector3d(-0.15, -0.10, 2.0);
+    const auto frame = MakeFrame(Camera640(), photo_, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    if (std::getenv("POINTING_TEST_VERBOSE")) PrintHands(i, state, frame.truth);
+    if (i < 50) continue;
+    reported += Error(state.right_hand, frame.truth.right_hand) < 0.05;
+    wrong +=
+        state.left_hand.observed() ||
+        (state.right_hand.observed() && Error(state.right_hand, frame.truth.right_hand) >= 0.05);
+  }
+  EXPECT_EQ(tracker.summary().ambiguities, 0);
+  EXPECT_GE(reported, 15);
+  EXPECT_EQ(wrong, 0);
+}
+
 // The right hand sweeps over to the left one, which makes the identities ambiguous, and leaves
 // the view; the left hand then rises 0.45 m to the person's left of the face and 0.35 m in front
 // of it. No hand reaching across the body gets that far, so the raised hand is the left one
