@@ -899,6 +899,17 @@ BodyState BodyTracker::Process(const FrameInput& input) {
       if (hand.tracked && face.tracked && (hand.estimate - face.estimate).norm() < face.repulsion_m)
         give_up(i, "merged with the face");
     }
+    // Merged hands: two hand trackers inside each other's sphere follow one hand. The one named
+    // for the other side of the face's line gives up (the left on the person's right, and the
+    // other way round) and is looked for again.
+    if (m.parts[kLeft].tracked && m.parts[kRight].tracked && m.parts[kHead].tracked &&
+        (m.parts[kLeft].estimate - m.parts[kRight].estimate).norm() < m.parts[kLeft].repulsion_m) {
+      const Eigen::Vector3d& face = m.parts[kHead].estimate;
+      const Eigen::Vector3d left = PersonLeft(face, m.face_velocity_mps, options_.redetection,
+                                              options_.hands.person_faces_camera);
+      const Eigen::Vector3d mid = 0.5 * (m.parts[kLeft].estimate + m.parts[kRight].estimate);
+      give_up(left.dot(mid - face) >= 0.0 ? kRight : kLeft, "merged with the other hand");
+    }
     // Out of reach (HandRedetectionOptions::max_tracked_reach_m): the detection gate's shoulders.
     if (options_.redetection.max_tracked_reach_m > 0.0 && m.parts[kHead].tracked) {
       const auto pair =

@@ -66,6 +66,9 @@ struct RepulsionOptions {
   bool enabled = true;
   /// Exclusion radius around each part's predicted position, metres: particles of one tracker
   /// inside another's sphere lie in the overlap and are removed (paper, after Hayashi et al.).
+  /// Trackers that already coincide are not parted that way: a hand whose estimate lies within
+  /// face_radius_m of the face's, or the hand named for the other side when the two hands lie
+  /// within hand_radius_m of each other, is given up and looked for again.
   double face_radius_m = 0.10;
   double hand_radius_m = 0.06;
 };

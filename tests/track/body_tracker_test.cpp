@@ -304,6 +304,32 @@ TEST_F(BodyTrackerTest, AHandLostNearAForgottenOneMakesNoAmbiguity) {
   EXPECT_EQ(wrong, 0);
 }
 
+// The left hand moves over onto the right one and rests in front of it, 2 cm nearer the camera,
+// then goes back to its side. Two trackers on one hand cannot be told apart by repulsion: the one
+// named for the other side gives up, so once the hands part each is reported on its own hand.
+TEST_F(BodyTrackerTest, HandTrackersMergedOnOneHandPartAgain) {
+  BodyTracker tracker(Camera640());
+  const Pose rest = Resting();
+  const Eigen::Vector3d on_right = *rest.right_hand + Eigen::Vector3d(0.0, 0.0, -0.02);
+  int left_ok = 0, right_ok = 0, wrong = 0;
+  for (int i = 0; i < 70; ++i) {
+    Pose pose = rest;
+    const double s = std::clamp((i - 10) / 10.0, 0.0, 1.0) - std::clamp((i - 35) / 10.0, 0.0, 1.0);
+    pose.left_hand = (1.0 - s) * *rest.left_hand + s * on_right;
+    const auto frame = MakeFrame(Camera640(), photo_, pose, i + 1);
+    const BodyState state = tracker.Process(Input(frame, i));
+    if (std::getenv("POINTING_TEST_VERBOSE")) PrintHands(i, state, frame.truth);
+    if (i < 55) continue;
+    left_ok += Error(state.left_hand, frame.truth.left_hand) < 0.05;
+    right_ok += Error(state.right_hand, frame.truth.right_hand) < 0.05;
+    wrong += state.left_hand.observed() && Error(state.left_hand, frame.truth.left_hand) >= 0.05;
+    wrong += state.right_hand.observed() && Error(state.right_hand, frame.truth.right_hand) >= 0.05;
+  }
+  EXPECT_GE(left_ok, 10);
+  EXPECT_GE(right_ok, 10);
+  EXPECT_EQ(wrong, 0);
+}
+
 // The right hand sweeps over to the left one, which makes the identities ambiguous, and leaves
 // the view; the left hand then rises 0.45 m to the person's left of the face and 0.35 m in front
 // of it. No hand reaching across the body gets that far, so the raised hand is the left one
